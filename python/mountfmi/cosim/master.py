@@ -312,6 +312,11 @@ class _Interp:
                 u.fail("fmi2SetRealInputDerivatives", t, st)
 
 
+def _cval(c) -> int:
+    """The address of an fmi2Component (fmpy keeps an int or a c_void_p)."""
+    return int(c) if isinstance(c, int) else int(c.value)
+
+
 def _order_value(x, name: str):
     if x == "max":
         return 99
@@ -338,6 +343,9 @@ class Master:
     outputs at a communication point; False reads the outputs right after doStep, i.e.
     feedthrough outputs still computed from the previous inputs -- what fmpy.ssp and a
     naive set/doStep/get loop do (only useful to reproduce them: it adds an O(h) lag).
+    kernel: "auto" (default) runs fixed-step runs in the compiled loop of
+    mountfmi.cosim.kernel when it can be built, else in Python; "c" requires it;
+    "python" never uses it.  Both give bitwise the same results.
     """
 
     def __init__(self, assembly: Assembly, algorithm: str = "gauss-seidel",
@@ -346,13 +354,26 @@ class Master:
                  start_time: float = 0.0, *, signal_order="max",
                  initial_inputs: str = "outputs", min_step: float | None = None,
                  max_step: float | None = None, safety: float = 0.9,
-                 max_growth: float = 2.0, consistent_outputs: bool = True):
+                 max_growth: float = 2.0, consistent_outputs: bool = True,
+                 kernel: str = "auto"):
         if algorithm not in ("gauss-seidel", "jacobi"):
             raise ValueError(f"algorithm must be 'gauss-seidel' or 'jacobi', got {algorithm!r}")
         if initial_inputs not in ("outputs", "start"):
             raise ValueError("initial_inputs must be 'outputs' or 'start'")
         if not (step > 0 and math.isfinite(step)):
             raise ValueError(f"step must be positive and finite, got {step!r}")
+        if kernel not in ("auto", "c", "python"):
+            raise ValueError(f"kernel must be 'auto', 'c' or 'python', got {kernel!r}")
+        self.kernel = kernel
+        self._klib = None
+        if kernel != "python":
+            from . import kernel as _kernel_mod
+            self._klib = _kernel_mod.load()
+            if self._klib is None and kernel == "c":
+                raise RuntimeError("kernel='c': the compiled stepping loop is "
+                                   + _kernel_mod.status())
+        self._program = None
+        self._seg = None  # (anchor time, k, step) of the run in progress, for advance()
         self.assembly = assembly
         self.algorithm = algorithm
         self.extrapolation = extrapolation
@@ -634,6 +655,7 @@ class Master:
             raise RuntimeError("the master is closed")
         if parameters:
             self.set_parameters(parameters)
+        self._seg = None
         if self._state == "new":
             return
         for u in self._units:
@@ -686,6 +708,9 @@ class Master:
     def _ev_table(self, times: np.ndarray) -> list:
         if not self._ext_cols:
             return [()] * len(times)
+        return self._ev_array(times).tolist()
+
+    def _ev_array(self, times: np.ndarray) -> np.ndarray:
         cols = np.empty((len(times), len(self._ext_cols)))
         c = 0
         for i in sorted(self._ext_need):
@@ -694,7 +719,7 @@ class Master:
                            dtype=float).reshape(m + 1, len(times))
             cols[:, c:c + m + 1] = d.T
             c += m + 1
-        return cols.tolist()
+        return cols
 
     def _call(self, u: _Unit, call: str, t: float, fn, *args, **kw):
         try:
@@ -741,13 +766,18 @@ class Master:
                         st = u.f_get(u.c, g.vr, g.n, g.vals)
                         if st > 1:
                             u.fail("fmi2GetReal", t0, st)
+        nbytes = ctypes.sizeof(self._Yd)
         for _ in range(len(self._units) if propagate else 1):
             for u in self._units:
+                # no "previous" output derivative exists at the start: a second input
+                # derivative (Yd - Ydp) / h must be 0 here, not computed from whatever
+                # the buffers held (zeros, or the last point of an earlier run)
+                ctypes.memmove(self._Ydp, self._Yd, nbytes)
                 for g in (u.early, u.late):
                     if g is not None:
                         g.set(ev0, t0, copy_connections=propagate)
                 u.get(t0)
-        ctypes.memmove(self._Ydp, self._Yd, ctypes.sizeof(self._Yd))
+        ctypes.memmove(self._Ydp, self._Yd, nbytes)
 
     @staticmethod
     def _set_values_only(g: _Group, ev, t):
@@ -867,6 +897,140 @@ class Master:
                 else:
                     fn(obj, t1)
 
+    # ------------------------------------------------------ compiled program
+    def _step_program(self):
+        """_macro as a list of kernel operations (same calls, same arithmetic, same
+        order), built once: every buffer it points into lives as long as the master."""
+        if self._program is not None:
+            return self._program
+        from .kernel import OP, WIDTH
+        ops: list[tuple] = []
+        ad = ctypes.addressof
+        Y, Yd, Ydp = self._Y, self._Yd, self._Ydp
+
+        def a(buf, i=0):
+            return ad(buf) + 8 * i
+
+        def fn(f):
+            return ctypes.cast(f, ctypes.c_void_p).value
+
+        def emit(code, tsel, *p):
+            ops.append((OP[code], tsel) + tuple(int(x) for x in p))
+
+        def group_set(g, tsel=1):
+            u = g.unit
+            c = _cval(u.c)
+            for k, gi in g.copy_y:
+                emit("copy", tsel, a(g.vals, k), a(Y, gi))
+            for k, col in g.copy_e:
+                emit("ext", tsel, a(g.vals, k), col)
+            emit("set", tsel, fn(u.f_set), c, ad(g.vr), g.n, ad(g.vals))
+            if g.nr:
+                rid_only(g, tsel)
+
+        def rid_only(g, tsel=1):
+            u = g.unit
+            for k, gi in g.rcopy_y:
+                emit("copy", tsel, a(g.r_vals, k), a(Yd, gi))
+            for k, gi in g.rcopy_dd:
+                emit("diff", tsel, a(g.r_vals, k), a(Yd, gi), a(Ydp, gi))
+            for k, col in g.rcopy_e:
+                emit("ext", tsel, a(g.r_vals, k), col)
+            emit("sid", tsel, fn(u.f_sid), _cval(u.c), ad(g.r_vr), g.nr, ad(g.r_ord),
+                 ad(g.r_vals))
+
+        def unit_get(u):
+            emit("get", 1, fn(u.f_get), _cval(u.c), ad(u.out_vr), u.n_out, ad(u.y))
+            if u.need_rod:
+                rod_only(u)
+
+        def rod_only(u):
+            emit("god", 1, fn(u.f_god), _cval(u.c), ad(u.out_vr), u.n_out, ad(u.rod_order),
+                 ad(u.yd))
+
+        def group_like_set(obj):
+            if isinstance(obj, _Group):
+                group_set(obj)
+            else:  # _Both: a re-set spanning both groups of a unit
+                for g in (obj.unit.early, obj.unit.late):
+                    if g is not None:
+                        group_set(g)
+
+        if self._use_ydd:
+            emit("memmove", 0, ad(Ydp), ad(Yd), ctypes.sizeof(Yd))
+            emit("invh", 0)
+        consistent = self.consistent_outputs
+        for u in self._units:
+            c = _cval(u.c)
+            it = u.interp if self._gs else None
+            if it is not None:
+                if it.n_hold:
+                    for k, gi in it.hold:
+                        emit("copy", 0, a(it.hold_vals, k), a(Y, gi))
+                    emit("set", 0, fn(u.f_set), c, ad(it.hold_vr), it.n_hold, ad(it.hold_vals))
+                if it.nr:
+                    vals, d0s = it.group.vals, it.group.r_vals
+                    for k, gi, kv in it.lin:
+                        emit("lin", 0, a(it.r_vals, k), a(Y, gi), a(vals, kv))
+                    for k, gi, kv, kd, o in it.poly:
+                        if o == 2:
+                            emit("poly2", 0, a(it.r_vals, k), a(Y, gi), a(vals, kv),
+                                 a(d0s, kd))
+                        else:
+                            emit("poly3", 0, a(it.r_vals, k), a(Y, gi), a(vals, kv),
+                                 a(d0s, kd), a(Yd, gi))
+                    emit("sid", 0, fn(u.f_sid), c, ad(it.r_vr), it.nr, ad(it.r_ord),
+                         ad(it.r_vals))
+            emit("dostep", 0, fn(u.f_do), c, 1)
+            if u.early is not None and consistent:
+                group_set(u.early)
+            if u.n_out:
+                unit_get(u)
+            if u.early is not None and not consistent:
+                group_set(u.early)
+        for kind, obj in self._fixup:
+            if kind == "get":
+                if consistent:
+                    unit_get(obj)
+            else:
+                group_like_set(obj)
+        if self._dfix and consistent:
+            for f, obj in self._dfix:
+                if f is _set_rid_only:
+                    rid_only(obj)
+                else:
+                    rod_only(obj)
+        arr = np.zeros((len(ops), WIDTH), dtype=np.uint64)
+        for i, op in enumerate(ops):
+            arr[i, :len(op)] = op
+        self._program = (arr, self._program_owners(ops))
+        return self._program
+
+    def _program_owners(self, ops):
+        """For each operation: the unit (by DoStep/Set/Get function pointer and
+        component) and the FMI call name it reports on failure."""
+        from .kernel import OP
+        names = {OP["dostep"]: "fmi2DoStep", OP["set"]: "fmi2SetReal",
+                 OP["sid"]: "fmi2SetRealInputDerivatives", OP["get"]: "fmi2GetReal",
+                 OP["god"]: "fmi2GetRealOutputDerivatives"}
+        by_c = {_cval(u.c): u for u in self._units}
+        return [(by_c.get(op[3]) if op[0] in names else None, names.get(op[0], "kernel"),
+                 op[1]) for op in ops]
+
+    def _record_program(self, plan):
+        from .kernel import OP, WIDTH
+        ops = []
+        for u in self._extra_units:
+            ops.append((OP["get"], 1, ctypes.cast(u.f_get, ctypes.c_void_p).value,
+                        _cval(u.c), ctypes.addressof(u.extra_vr), len(u.extra_names),
+                        ctypes.addressof(u.extra_buf)))
+        for slot, (buf, i) in enumerate(plan):
+            ops.append((OP["rec"], 1, slot, ctypes.addressof(buf) + 8 * i))
+        arr = np.zeros((max(1, len(ops)), WIDTH), dtype=np.uint64)
+        for i, op in enumerate(ops):
+            arr[i, :len(op)] = op
+        return arr, len(ops), self._program_owners(ops)
+
     def _record_plan(self, names: Sequence[str]):
         a = self.assembly
         plan = []
@@ -920,56 +1084,151 @@ class Master:
             self.reset()
         plan = self._record_plan(record)  # validates names before touching the FMUs
         self._initialize()
+        self._seg = (self.start_time, 0, self.step)
+        return self._segment(stop, plan, record, record_interval)
+
+    def advance(self, stop_time: float, record: Sequence[str] = (),
+                record_interval: float | None = None) -> Result:
+        """Continue the run in progress to stop_time (a run from start_time if there is
+        none): no reset, no re-initialization, the FMUs go on from where they are.
+
+        The Result covers [t_now, stop_time] (its first row is the current point, as
+        run()'s is the start).  The fixed grid continues: t = anchor + k*step with the
+        anchor the run's start, or the current time when the step was changed or the
+        last step was shortened to end on a stop time off the grid.  A run advanced in
+        pieces equals one run to the same time (tests/cosim check it)."""
+        if self._state == "closed":
+            raise RuntimeError("the master is closed")
+        if self.variable_step:
+            raise ValueError("advance() needs a fixed step (variable_step=False)")
+        if self._seg is None or self._state != "ran":
+            return self.run(stop_time, record, record_interval)
+        anchor, k, h = self._seg
+        t_now = anchor + k * h
+        stop = float(stop_time)
+        if not stop > t_now:
+            raise ValueError(f"stop_time {stop} must be after the current time {t_now}")
+        if record_interval is not None and not record_interval > 0:
+            raise ValueError("record_interval must be positive")
+        if self.step != h:
+            self._seg = (t_now, 0, self.step)
+        record = list(record)
+        plan = self._record_plan(record)
+        return self._segment(stop, plan, record, record_interval)
+
+    @property
+    def time(self) -> float | None:
+        """The current communication point of the run in progress (None: no run)."""
+        if self._seg is None or self._state != "ran":
+            return None
+        anchor, k, h = self._seg
+        return anchor + k * h
+
+    def _segment(self, stop, plan, record, record_interval):
         stats = Stats()
         times: list[float] = []
         rows: list[list[float]] = []
-        self._record(plan, self.start_time, times, rows)
+        self._record(plan, self.time, times, rows)
         w0 = _time.perf_counter()
+        block = None
         if self.variable_step:
             self._run_variable(stop, plan, record_interval, times, rows, stats)
+            self._seg = None
         else:
-            self._run_fixed(stop, plan, record_interval, times, rows, stats)
+            block = self._run_fixed(stop, plan, record_interval, times, rows, stats)
         stats.wall_time = _time.perf_counter() - w0
         arr = np.array(rows, dtype=float).reshape(len(rows), len(record))
+        t_arr = np.array(times)
+        if block is not None:
+            t_arr = np.concatenate([t_arr, block[0]])
+            arr = np.concatenate([arr, block[1][:, :len(record)]])
         values = {name: arr[:, i].copy() for i, name in enumerate(record)}
-        return Result(np.array(times), values, stats)
+        return Result(t_arr, values, stats)
 
     def _run_fixed(self, stop, plan, record_interval, times, rows, stats):
-        t0, h = self.start_time, self.step
-        span = stop - t0
+        anchor, k0, h = self._seg
+        span = stop - anchor
         n = int(round(span / h))
-        if n < 1 or abs(n * h - span) > 1e-9 * max(abs(stop), abs(t0), h):
-            n = max(1, math.ceil(span / h - 1e-9))  # last step shorter, ends on stop
+        on_grid = n > k0 and abs(n * h - span) <= 1e-9 * max(abs(stop), abs(anchor), h)
+        if not on_grid:
+            n = max(k0 + 1, math.ceil(span / h - 1e-9))  # last step shorter, ends on stop
         every = 1
         if record_interval is not None:
             every = int(round(record_interval / h))
             if every < 1 or abs(every * h - record_interval) > 1e-9 * record_interval:
                 raise ValueError(f"record_interval {record_interval} must be a multiple of "
                                  f"the step {h} with a fixed step")
-        grid = t0 + np.arange(n + 1) * h  # start + k*h, never accumulated
+        grid = anchor + np.arange(k0, n + 1) * h  # anchor + k*h, never accumulated
         grid[-1] = stop
-        gl = grid.tolist()
         chunk = 4096
-        ev_rows, base = [], 0
-        macro, record = self._macro, self._record
-        ext = bool(self._ext_cols)
-        for k in range(n):
-            if ext:
-                if k + 1 >= base + len(ev_rows):
-                    base = k + 1
-                    ev_rows = self._ev_table(grid[base:base + chunk])
-                ev1 = ev_rows[k + 1 - base]
-            else:
-                ev1 = ()
-            t, t1 = gl[k], gl[k + 1]
-            macro(t, t1 - t, ev1, 1)
-            if (k + 1) % every == 0 or k + 1 == n:
-                record(plan, t1, times, rows)
-        stats.steps = n
-        stats.do_steps = n * len(self._units)
-        stats.fmi_calls = n * self._calls_per_step + len(rows) * len(self._extra_units)
-        stats.min_step = min(h, gl[-1] - gl[-2])
+        block = None
+        if self._klib is not None:
+            block = self._run_kernel(grid, k0, n, h, stop, every, plan, chunk)
+        else:
+            gl = grid.tolist()
+            ev_rows, base = [], 0
+            macro, record = self._macro, self._record
+            ext = bool(self._ext_cols)
+            for k in range(k0, n):
+                if ext:
+                    if k + 1 >= base + len(ev_rows):
+                        base = k + 1
+                        ev_rows = self._ev_table(grid[base - k0:base - k0 + chunk])
+                    ev1 = ev_rows[k + 1 - base]
+                else:
+                    ev1 = ()
+                t, t1 = gl[k - k0], gl[k + 1 - k0]
+                macro(t, t1 - t, ev1, 1)
+                if (k + 1) % every == 0 or k + 1 == n:
+                    record(plan, t1, times, rows)
+        self._seg = (anchor, n, h) if on_grid else (stop, 0, h)
+        steps = n - k0
+        n_rec = len(rows) - 1 + (0 if block is None else len(block[0]))
+        stats.steps = steps
+        stats.do_steps = steps * len(self._units)
+        stats.fmi_calls = steps * self._calls_per_step + n_rec * len(self._extra_units)
+        stats.min_step = min(h, float(grid[-1] - grid[-2]))
         stats.max_step = h
+        return block
+
+    def _run_kernel(self, grid, k0, n, h, stop, every, plan, chunk):
+        """Steps k0 .. n-1 in the compiled loop (see kernel.c); the same external-signal
+        chunks as the Python loop, so the same numbers."""
+        ops, owners = self._step_program()
+        rops, nrops, rowners = self._record_program(plan)
+        width = max(1, len(plan))
+        ks = np.arange(k0 + 1, n + 1)
+        rec_k = ks[(ks % every == 0) | (ks == n)]
+        out = np.empty((len(rec_k), width))
+        n_rec = ctypes.c_long(0)
+        inv_h = ctypes.c_double(self._inv_h)
+        fail_k, fail_op = ctypes.c_long(-1), ctypes.c_long(-1)
+        run = self._klib.mf_kernel_run
+        ext = bool(self._ext_cols)
+        starts = range(k0, n, chunk) if ext else [k0]
+        for kb in starts:
+            ke = min(kb + chunk, n) if ext else n
+            if ext:
+                ev = np.ascontiguousarray(self._ev_array(grid[kb + 1 - k0:kb + 1 - k0 + chunk]))
+                ev_ptr, cols = ev.ctypes.data, ev.shape[1]
+            else:
+                ev, ev_ptr, cols = None, None, 0
+            st = run(ops.ctypes.data, len(ops), rops.ctypes.data, nrops, float(self._seg[0]),
+                     h, stop, kb, ke, n, every, ev_ptr, kb + 1, cols, out.ctypes.data, width,
+                     ctypes.byref(n_rec), ctypes.byref(inv_h), ctypes.byref(fail_k),
+                     ctypes.byref(fail_op))
+            if st != 0:
+                self._inv_h = inv_h.value
+                k = fail_k.value
+                i = fail_op.value
+                unit, call, tsel = (owners + rowners)[i] if 0 <= i < len(owners) + nrops \
+                    else (None, "kernel", 0)
+                t = float(grid[k - k0 + tsel])
+                if unit is None:
+                    raise CosimError("master", "kernel", t, f"operation {i} failed ({st})")
+                unit.fail(call, t, st)
+        self._inv_h = inv_h.value
+        return grid[rec_k - k0], out[:n_rec.value]
 
     # ---------------------------------------------------------- variable step
     def _save(self):

@@ -1,0 +1,107 @@
+"""The compiled stepping loop of the master (kernel.c), built on first use.
+
+The master compiles its fixed-step communication step into a list of operations
+(FMI calls and float copies, see kernel.c) and hands whole runs to this loop; results
+are bitwise those of the Python loop, which stays the fallback.  The shared library is
+compiled once per source digest with the system C compiler (``$CC``, else cc or gcc)
+into a per-user cache (``$MOUNTFMI_CACHE``, else ``$XDG_CACHE_HOME/mountfmi`` or
+``~/.cache/mountfmi``), written atomically so parallel sweep workers can race safely.
+``MOUNTFMI_KERNEL=python`` disables it; no compiler means the Python loop, said in
+`status()`.
+"""
+from __future__ import annotations
+
+import ctypes
+import hashlib
+import os
+import shutil
+import subprocess
+import tempfile
+from pathlib import Path
+
+__all__ = ["load", "status", "OP", "WIDTH", "CFLAGS"]
+
+WIDTH = 8
+OP = {"memmove": 0, "copy": 1, "ext": 2, "diff": 3, "lin": 4, "poly2": 5, "poly3": 6,
+      "dostep": 7, "set": 8, "sid": 9, "get": 10, "god": 11, "invh": 12, "rec": 13}
+#: -ffp-contract=off: no fused multiply-add, so the loop's arithmetic is the Python one's
+CFLAGS = ["-O2", "-shared", "-fPIC", "-ffp-contract=off", "-fno-fast-math"]
+
+_SOURCE = Path(__file__).with_name("kernel.c")
+_lib = None
+_status = "not loaded"
+
+
+def _cache_dir() -> Path:
+    env = os.environ.get("MOUNTFMI_CACHE")
+    if env:
+        return Path(env)
+    xdg = os.environ.get("XDG_CACHE_HOME")
+    return (Path(xdg) if xdg else Path.home() / ".cache") / "mountfmi"
+
+
+def _compiler():
+    for cand in (os.environ.get("CC"), "cc", "gcc"):
+        if cand and shutil.which(cand):
+            return shutil.which(cand)
+    return None
+
+
+def _build(target: Path) -> None:
+    cc = _compiler()
+    if cc is None:
+        raise OSError("no C compiler (cc/gcc, or $CC) on PATH")
+    target.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=target.stem + "-", suffix=".so", dir=target.parent)
+    os.close(fd)
+    try:
+        proc = subprocess.run([cc, *CFLAGS, "-o", tmp, str(_SOURCE)], capture_output=True,
+                              text=True, timeout=120)
+        if proc.returncode != 0:
+            raise OSError(f"{Path(cc).name} failed: {proc.stderr.strip()[:400]}")
+        os.replace(tmp, target)
+    finally:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+
+
+def _declare(lib):
+    f = lib.mf_kernel_run
+    vp, L, d = ctypes.c_void_p, ctypes.c_long, ctypes.c_double
+    f.argtypes = [vp, L, vp, L, d, d, d, L, L, L, L, vp, L, L, vp, L,
+                  ctypes.POINTER(L), ctypes.POINTER(d), ctypes.POINTER(L), ctypes.POINTER(L)]
+    f.restype = ctypes.c_int
+    lib.mf_kernel_version.restype = ctypes.c_int
+    return lib
+
+
+def load():
+    """The compiled loop (a ctypes CDLL), or None when disabled or not buildable."""
+    global _lib, _status
+    if _lib is not None:
+        return _lib
+    if _status.startswith("unavailable"):
+        return None          # tried once in this process: do not retry per Master
+    if os.environ.get("MOUNTFMI_KERNEL", "").lower() == "python":
+        _status = "disabled (MOUNTFMI_KERNEL=python)"
+        return None
+    try:
+        src = _SOURCE.read_bytes()
+        digest = hashlib.sha256(src + " ".join(CFLAGS).encode()).hexdigest()[:16]
+        target = _cache_dir() / f"kernel-{digest}.so"
+        if not target.exists():
+            _build(target)
+        _lib = _declare(ctypes.CDLL(str(target)))
+        if _lib.mf_kernel_version() != 1:
+            raise OSError("kernel version mismatch")
+        _status = f"compiled ({target})"
+    except (OSError, subprocess.SubprocessError) as exc:
+        _lib = None
+        _status = f"unavailable, Python loop used: {exc}"
+    return _lib
+
+
+def status() -> str:
+    """What the master's stepping loop is: the compiled kernel or why not."""
+    load()
+    return _status

@@ -1,0 +1,130 @@
+"""The master's compiled stepping loop (cosim/kernel.c) against its Python loop, and
+advance() (continuing a run) against one run to the same time.
+
+The compiled loop promises bitwise the results of the Python loop: same FMI calls in
+the same order, same float expressions.  These tests compare every recorded value
+exactly, over the configurations that build different operation lists."""
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from mountfmi.cosim import CosimError, Master, quarter_car
+from mountfmi.cosim import kernel as K
+from mountfmi.excitation import Excitation, Sine
+
+FMUS = Path(__file__).resolve().parents[2] / "fmus"
+
+needs_kernel = pytest.mark.skipif(K.load() is None, reason=f"kernel: {K.status()}")
+
+
+def _run(kind, kernel, stop=3.0, record=("body.s", "body.v", "mount.f_a", "mount.mount.s_node"), base=None,
+         **opts):
+    a = quarter_car("series", kind, fmu_dir=FMUS, base=base or Sine(1e-3, 2.0))
+    with Master(a, kernel=kernel, **opts) as m:
+        return m.run(stop, record=list(record), record_interval=opts.get("step", 1e-3) * 2)
+
+
+@needs_kernel
+@pytest.mark.parametrize("kind", ["stitched", "stitched-external"])
+@pytest.mark.parametrize("extrapolation", [0, 1, "max"])
+@pytest.mark.parametrize("algorithm", ["gauss-seidel", "jacobi"])
+def test_compiled_loop_is_bitwise_the_python_loop(kind, extrapolation, algorithm):
+    rec = ("body.s", "body.v", "mount.f_a", "mount.mount.s_node")   # coupling outputs and a recorded extra
+    kw = dict(extrapolation=extrapolation, algorithm=algorithm, step=1e-3)
+    a = _run(kind, "python", record=rec, **kw)
+    b = _run(kind, "c", record=rec, **kw)
+    assert np.array_equal(a.t, b.t)
+    for name in rec:
+        assert np.array_equal(a[name], b[name]), name
+    assert a.stats.steps == b.stats.steps and a.stats.fmi_calls == b.stats.fmi_calls
+
+
+@needs_kernel
+@pytest.mark.parametrize("consistent", [True, False])
+def test_compiled_loop_off_grid_stop_and_inconsistent_outputs(consistent):
+    kw = dict(extrapolation=1, step=1e-3, consistent_outputs=consistent)
+    a = _run("stitched-external", "python", stop=1.0005, record=("body.s",), **kw)
+    b = _run("stitched-external", "c", stop=1.0005, record=("body.s",), **kw)
+    assert a.t[-1] == b.t[-1] == 1.0005
+    assert np.array_equal(a["body.s"], b["body.s"])
+
+
+class _NaNAfter(Excitation):
+    """A sine that turns NaN after t_bad: the mount FMU must refuse the input."""
+    band_hz = (1.0, 1.0)
+
+    def __init__(self, t_bad):
+        self.t_bad = t_bad
+        self.sine = Sine(1e-3, 1.0)
+
+    def _nth(self, t, n):
+        v = np.array(self.sine.derivatives(t, n)[n], dtype=float)
+        v[np.asarray(t) > self.t_bad] = np.nan
+        return v
+
+
+@pytest.mark.parametrize("kernel", ["python", "c"])
+def test_fmu_failure_inside_the_loop_names_component_call_and_time(kernel):
+    if kernel == "c" and K.load() is None:
+        pytest.skip(K.status())
+    a = quarter_car("series", "stitched-external", fmu_dir=FMUS, base=_NaNAfter(0.25))
+    with Master(a, step=0.01, kernel=kernel) as m:
+        with pytest.raises(CosimError) as ei:
+            m.run(1.0, record=["body.s"])
+    e = ei.value
+    assert e.component == "mount" and e.call == "fmi2SetReal"
+    assert e.time == pytest.approx(0.26)
+    assert "not finite" in e.fmu_message or "NaN" in e.fmu_message or e.fmu_message
+
+
+@pytest.mark.parametrize("kernel", ["python", "c"])
+def test_advance_in_pieces_equals_one_run(kernel):
+    if kernel == "c" and K.load() is None:
+        pytest.skip(K.status())
+    a = quarter_car("series", "stitched", fmu_dir=FMUS, base=Sine(1e-3, 3.0))
+    h = 1e-3
+    with Master(a, step=h, extrapolation="max", kernel=kernel) as m:
+        whole = m.run(2.0, record=["body.s"], record_interval=h)
+    with Master(a, step=h, extrapolation="max", kernel=kernel) as m:
+        parts = [m.advance(0.5, record=["body.s"], record_interval=h)]
+        assert m.time == pytest.approx(0.5)
+        for stop in (0.75, 1.5, 2.0):
+            r = m.advance(stop, record=["body.s"], record_interval=h)
+            assert r.t[0] == parts[-1].t[-1]          # starts at the current point
+            parts.append(r)
+    t = np.concatenate([parts[0].t] + [p.t[1:] for p in parts[1:]])
+    y = np.concatenate([parts[0]["body.s"]] + [p["body.s"][1:] for p in parts[1:]])
+    assert np.array_equal(t, whole.t)
+    assert np.array_equal(y, whole["body.s"])   # no external signal: no chunk effects
+
+
+def test_advance_after_a_step_change_and_errors():
+    a = quarter_car("series", "stitched", fmu_dir=FMUS, base=Sine(1e-3, 1.0))
+    with Master(a, step=1e-3) as m:
+        assert m.time is None
+        m.advance(0.1)
+        m.step = 2e-3
+        r = m.advance(0.2, record=["body.s"])
+        assert r.t[0] == pytest.approx(0.1) and r.t[-1] == 0.2
+        assert np.allclose(np.diff(r.t), 2e-3)
+        with pytest.raises(ValueError, match="after the current time"):
+            m.advance(0.15)
+        m.reset()
+        assert m.time is None
+        assert m.advance(0.01).t[0] == 0.0     # a new run after reset
+    with pytest.raises(ValueError, match="kernel must be"):
+        Master(a, kernel="fortran")
+
+
+def test_kernel_can_be_disabled(monkeypatch):
+    monkeypatch.setattr(K, "_lib", None)
+    monkeypatch.setattr(K, "_status", "not loaded")
+    monkeypatch.setenv("MOUNTFMI_KERNEL", "python")
+    assert K.load() is None and "disabled" in K.status()
+    a = quarter_car("series", "stitched", fmu_dir=FMUS, base=Sine(1e-3, 1.0))
+    with pytest.raises(RuntimeError, match="disabled"):
+        Master(a, kernel="c")
+    with Master(a, step=1e-3) as m:        # auto: the Python loop
+        assert m._klib is None
+        assert m.run(0.01, record=["body.s"]).t[-1] == 0.01
