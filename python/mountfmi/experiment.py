@@ -636,7 +636,7 @@ class _MasterEngine:
         self.mount, self.assembly, self.params = mount, assembly, params
         self.fmu_dir, self.tolerance = fmu_dir, tolerance
         self.options = dict(master_options)
-        self.options.setdefault("extrapolation", 1)
+        self.options.setdefault("extrapolation", "max")
         self.master = None
         self.slot = _SignalSlot()
         self.steps = 0
@@ -684,39 +684,46 @@ class _MasterEngine:
 
 
 class _MasterSession:
-    """Master.run from t = 0 to the time asked; a longer record re-runs from reset
-    (the master always starts a run from t = 0)."""
+    """One record through the master: each advance continues the run (Master.advance,
+    no re-run from t = 0); the samples of all pieces are kept on the grid k h."""
 
     def __init__(self, eng, signal, h):
         self.e, self.signal, self.h = eng, signal, float(h)
         self.k = 0
-        self._res = None
+        self._t, self._y, self._u = [], [], []
+        self._cache = None
 
     def advance(self, n):
         n = int(n)
         if n <= 0:
             return
-        self.k += n
         m = self.e.master
         rec = ["body.s"] + (["base.s"] if self.e.assembly == "stitched" else [])
-        res = m.run(self.k * self.h, record=rec, record_interval=self.h)
-        self._res = res
-        self.e.steps += self.k
+        res = m.advance((self.k + n) * self.h, record=rec, record_interval=self.h)
+        skip = 1 if self._t else 0   # the first row repeats the current point
+        self._t.append(np.asarray(res.t[skip:], float))
+        self._y.append(np.asarray(res.values["body.s"][skip:], float))
+        if "base.s" in res.values:   # the BaseExcitation FMU's own output
+            self._u.append(np.asarray(res.values["base.s"][skip:], float))
+        self.k += n
+        self.e.steps += n
+        self._cache = None
 
     def arrays(self, last: Optional[int] = None):
-        if self._res is None:
+        if not self._t:
             t = np.array([0.0])
             return t, self.signal.s(t), np.array([0.0])
-        t = np.asarray(self._res.t, float)
-        grid = np.arange(self.k + 1) * self.h
-        if t.size != grid.size or np.max(np.abs(t - grid)) > 1e-6 * self.h:
-            raise RuntimeError("the master did not record on the communication grid k h")
-        y = np.asarray(self._res.values["body.s"], float)
-        if "base.s" in self._res.values:      # the BaseExcitation FMU's own output
-            u = np.asarray(self._res.values["base.s"], float)
-        else:
-            u = self.signal.s(grid)
-        t = grid
+        if self._cache is None:
+            t = np.concatenate(self._t)
+            grid = np.arange(self.k + 1) * self.h
+            if t.size != grid.size or np.max(np.abs(t - grid)) > 1e-6 * self.h:
+                raise RuntimeError("the master did not record on the communication grid k h")
+            y = np.concatenate(self._y)
+            u = np.concatenate(self._u) if self._u else self.signal.s(grid)
+            self._t, self._y = [grid], [y]
+            self._u = [u] if self._u else []
+            self._cache = (grid, u, y)
+        t, u, y = self._cache
         if last is not None:
             t, u, y = t[-last:], u[-last:], y[-last:]
         return t, u, y
@@ -774,17 +781,26 @@ def _interp_complex(f_from, H, f_to):
 
 _DEFAULTS = {
     # shared
-    "tolerance": 1e-10,          # FMU integrator rtol (atol = 1e-6 rtol, metres)
+    "tolerance": None,           # FMU integrator rtol, atol = 1e-6 rtol [m] (None:
+                                 # 1e-10 direct; 1e-8 master, whose coupling error
+                                 # is ~1e-3: a tighter FMU tolerance buys nothing)
     "amplitude": 1e-3,           # base displacement amplitude [m] (per line: total rms)
     "spp": None,                 # samples per period of the highest frequency of a run
-                                 # (None: 10 direct, 64 master: coupling error (w h)^2/6)
+                                 # (None: 10 direct; 32 master, whose default
+                                 # extrapolation "max" is third order: ~(w h)^3/24)
+    "h_limit": None,             # master: absolute cap on the step [s] whatever the
+                                 # relaxation of h_max below 1 Hz (None: 0.05 s, the
+                                 # coupling's stability: omega_n h = 0.4 at the
+                                 # quarter car's 8 rad/s; 0.2 s diverges)
     "h_max": None,               # largest communication step [s] (None: 0.05 direct
-                                 # for stepped sine only; 0.004 master, every method)
+                                 # for stepped sine only; 0.016 master, every method,
+                                 # relaxed to h_max / f_top below 1 Hz up to h_limit)
     # stepped sine
     "fade_periods": 10.0, "fade_max": 5.0, "check_periods": 3,
     "settle_tol": None,          # None: 1e-6 direct, 1e-5 master
     "fit_periods": 4, "max_time": 400.0, "trend_degree": 3,
-    "settle_guess": 20.0,        # master: first run at least this long (or 40 periods)
+    "settle_guess": 0.0,         # master: optional minimum first piece [s] (or 40
+                                 # periods); 0: settling judged from the data alone
     # multisine
     "band_ratio": 2.0, "max_periods": 12,
     "conv_tol": None,            # period-to-period change accepted (None: 1e-5 direct,
@@ -828,7 +844,7 @@ def _method_stepped_sine(eng, freqs, o, info):
         sess = eng.start(sig, h)
         nchk = (o["check_periods"] + 1) * n_pp
         first = int(math.ceil(t_fade / h)) + max(nchk + n_pp, o["fit_periods"] * n_pp)
-        if eng.engine == "master":   # each longer record is a re-run: start long enough
+        if eng.engine == "master" and o["settle_guess"]:   # optional longer first piece
             first = max(first, int(min(o["settle_guess"], 40.0 / f) / h))
         sess.advance(first)
         settled = False
@@ -845,10 +861,7 @@ def _method_stepped_sine(eng, freqs, o, info):
                 break
             if t[-1] >= o["max_time"]:
                 break
-            more = max(4 * n_pp, int(math.ceil(1.0 / h)))
-            if eng.engine == "master":   # re-runs from t = 0: grow geometrically
-                more = max(more, sess.k)
-            sess.advance(more)
+            sess.advance(max(4 * n_pp, int(math.ceil(1.0 / h))))
         t, u, y = sess.arrays(last=o["fit_periods"] * n_pp + 1)
         out[i] = (_detrended_phasor(t, y, f, o["trend_degree"])
                   / _detrended_phasor(t, u, f, o["trend_degree"]))
@@ -915,9 +928,8 @@ def _method_multisine(eng, freqs, o, info):
                 break
             if n_periods >= o["max_periods"]:
                 break
-            more = n_pp if eng.engine != "master" else n_pp * n_periods
-            sess.advance(more)
-            n_periods += more // n_pp
+            sess.advance(n_pp)
+            n_periods += 1
         t, u, y = sess.arrays(last=2 * n_pp)
         frf = est.multisine_frf(t, u, y, P, ks, transient_periods=0)
         if o["at"] == "requested":
@@ -953,7 +965,7 @@ def _fs(eng, o, f_top):
     h_max * (1 Hz / f_top) for runs that stay below 1 Hz."""
     fs = o["spp"] * f_top
     if eng.engine == "master":
-        fs = max(fs, 1.0 / max(o["h_max"], o["h_max"] / f_top))
+        fs = max(fs, 1.0 / min(max(o["h_max"], o["h_max"] / f_top), o["h_limit"]))
     return fs
 
 
@@ -1251,9 +1263,13 @@ def transmissibility(mount: str, freq_hz, params: Optional[dict] = None,
     o.update(options)
     direct = (engine or ("direct" if assembly == "monolithic" else "master")) == "direct"
     if o["spp"] is None:
-        o["spp"] = 10 if direct else 64
+        o["spp"] = 10 if direct else 32
     if o["h_max"] is None:
-        o["h_max"] = 0.05 if direct else 0.004
+        o["h_max"] = 0.05 if direct else 0.016
+    if o["h_limit"] is None:
+        o["h_limit"] = 0.05
+    if o["tolerance"] is None:
+        o["tolerance"] = 1e-10 if direct else 1e-8
     if o["max_offset"] is None:
         o["max_offset"] = 0.005 if direct else 0.01
     if o["settle_tol"] is None:
