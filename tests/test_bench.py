@@ -94,9 +94,11 @@ def test_bench_quick_writes_all_sections(tmp_path):
     assert "extrapolated" in curve["naive_extrapolated"]
     diag = curve["diagnostics"]
     assert diag["frequencies"] == curve["points"]
-    assert diag["comm_steps_all_runs"] >= diag["comm_steps_final_runs"] > 0
+    assert diag["master_pieces"] >= diag["frequencies"]      # a run per frequency, continued
+    # the pieces' steps are the experiment's steps: nothing is re-run from t = 0
+    assert diag["comm_steps"] == med["fast_comm_steps"] > 0
 
-    for key in ("gs1_ratio", "jacobi0_ratio", "jacobi0_ratio_to_raw_ctypes"):
+    for key in ("gs1_ratio", "jacobi0_ratio", "jacobi0_ratio_to_raw_ctypes", "gs1_python_ratio"):
         assert data["sections"]["master"]["median"][key] > 0
     fmu = data["sections"]["fmu"]["median"]
     assert fmu["h0.001_internal_steps_per_comm_step"] >= 1

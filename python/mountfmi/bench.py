@@ -17,10 +17,11 @@ JSON), each with its goals and pass/miss:
    at equal or better accuracy (complex relative error |T/T_ref - 1|, which bounds both
    the magnitude and the phase error); the fast method within its stated tolerance
    (0.5 % in |T|, 0.5 deg: tests/test_experiment.py, stitched). Context rows (no goal):
-   the monolithic multisine (the project's default method) and, in full runs, a tuned
-   stitched stepped sine (non-default options, to size the fix reported for the owner).
-   A diagnostic pass (first repeat) counts the master runs, communication steps (all
-   runs vs. the final run per frequency: re-runs from t = 0) and FMU internal steps.
+   the monolithic multisine (the project's default method) and, in full runs, the same
+   stitched curve with the master's Python loop instead of its compiled one (the ratio
+   of the two), with the previous default options, and the stitched-external multisine.
+   A diagnostic pass (first repeat) counts the master pieces (a run per frequency,
+   continued until settled), communication steps and FMU internal steps.
 2. ``master``   -- `cosim.master.benchmark_overhead` on the stitched series quarter car:
    the master's cost per communication step against a bare loop of the same fmpy
    set/get/doStep calls, for the configuration the experiments use (Gauss-Seidel,
@@ -74,6 +75,7 @@ GOALS = (
     ("curve", "fast_max_phase_error_deg", "<=", 0.5, "fast phase error within its tolerance"),
     ("master", "gs1_ratio", "<=", 1.5, "master / bare loop, Gauss-Seidel extrap. 1"),
     ("master", "jacobi0_ratio", "<=", 1.5, "master / bare loop, Jacobi extrap. 0"),
+    ("master", "gs1_python_ratio", "<=", 1.5, "the same with the master's Python loop"),
     ("sweep", "speedup_2_workers", ">=", 1.8, "2 local workers vs. 1"),
     ("sweep", "dask_speedup", ">=", 1.8, "Dask 2 workers vs. 1 local (same goal)"),
     ("exporter", "build_s", "<", 30.0, "all FMUs from .mo, s"),
@@ -153,15 +155,16 @@ def _errors(H, ref) -> dict:
 
 @contextlib.contextmanager
 def _instrument_master():
-    """Record every Master.run of the experiment: stop time, step, communication steps,
-    the stepping loop's wall time, the base frequency, and each FMU's internal steps
-    (mf_stats; the runtime zeroes them on fmi2Reset, so they are per run)."""
+    """Record every piece the master steps (Master.run or Master.advance): end time,
+    step, communication steps, the stepping loop's wall time, the base frequency, and
+    each FMU's internal steps so far in the run (mf_stats; zeroed by fmi2Reset)."""
     from .cosim import master as master_mod
     runs = []
-    orig = master_mod.Master.run
+    orig = master_mod.Master._segment
 
-    def run(self, stop_time, record=(), record_interval=None):
-        res = orig(self, stop_time, record, record_interval)
+    def segment(self, stop, plan, record, record_interval):
+        fresh = self.time == self.start_time
+        res = orig(self, stop, plan, record, record_interval)
         try:
             base_f = self.parameters("base").get("frequency")
         except Exception:  # noqa: BLE001 - not the stitched assembly
@@ -171,16 +174,17 @@ def _instrument_master():
             st = _mf_stats(u.inst, u.c)
             if st is not None:
                 internal[u.name] = st
-        runs.append({"stop": float(stop_time), "step": float(self.step),
+        runs.append({"stop": float(stop), "step": float(self.step), "fresh": fresh,
                      "steps": int(res.stats.steps), "loop_s": float(res.stats.wall_time),
-                     "base_hz": base_f, "internal": internal})
+                     "base_hz": base_f, "internal": internal,
+                     "kernel": getattr(self, "_klib", None) is not None})
         return res
 
-    master_mod.Master.run = run
+    master_mod.Master._segment = segment
     try:
         yield runs
     finally:
-        master_mod.Master.run = orig
+        master_mod.Master._segment = orig
 
 
 def _mf_stats(inst, component):
@@ -198,22 +202,21 @@ def _mf_stats(inst, component):
 
 
 def _diagnose_runs(runs, wall_s) -> dict:
-    """Summaries of the instrumented master runs of one stitched curve."""
+    """Summaries of the instrumented master pieces of one stitched curve: a run per
+    frequency (a fresh start), continued by advance() until settled."""
     if not runs:
         return {}
     groups: list[list[dict]] = []
     for r in runs:
-        if groups and groups[-1][-1]["base_hz"] == r["base_hz"] and r["stop"] > groups[-1][-1]["stop"]:
+        if groups and not r["fresh"]:
             groups[-1].append(r)
         else:
             groups.append([r])
     total = sum(r["steps"] for r in runs)
-    final = sum(g[-1]["steps"] for g in groups)
     loop = sum(r["loop_s"] for r in runs)
-    sim_final = sum(g[-1]["stop"] for g in groups)
     internal: dict[str, list[int]] = {}
-    for r in runs:
-        for name, st in r["internal"].items():
+    for g in groups:   # mf_stats count from the run's start: the last piece has them all
+        for name, st in g[-1]["internal"].items():
             acc = internal.setdefault(name, [0, 0, 0])
             for i in range(3):
                 acc[i] += st[i]
@@ -221,18 +224,18 @@ def _diagnose_runs(runs, wall_s) -> dict:
               len(g)] for g in groups]
     longest = max(groups, key=lambda g: sum(r["steps"] for r in g))
     return {
-        "frequencies": len(groups), "master_runs": len(runs),
-        "comm_steps_all_runs": total, "comm_steps_final_runs": final,
-        "rerun_fraction": (total - final) / total if total else 0.0,
-        "simulated_s_final_runs": sim_final,
+        "frequencies": len(groups), "master_pieces": len(runs),
+        "comm_steps": total,
+        "simulated_s": sum(g[-1]["stop"] for g in groups),
+        "compiled_loop": all(r["kernel"] for r in runs),
         "master_loop_s": loop, "master_loop_fraction": loop / wall_s if wall_s else None,
         "master_us_per_comm_step": loop / total * 1e6 if total else None,
         "internal_steps_per_comm_step": {n: (v[0] + v[1]) / total for n, v in internal.items()},
         "evals_per_comm_step": {n: v[2] / total for n, v in internal.items()},
         "step_s_range": [min(p[1] for p in per_f), max(p[1] for p in per_f)],
-        "final_run_s_range": [min(p[2] for p in per_f), max(p[2] for p in per_f)],
-        "per_frequency": {"columns": ["base_hz", "step_s", "final_run_s",
-                                      "comm_steps_all_runs", "runs"], "rows": per_f},
+        "run_s_range": [min(p[2] for p in per_f), max(p[2] for p in per_f)],
+        "per_frequency": {"columns": ["base_hz", "step_s", "run_s", "comm_steps",
+                                      "pieces"], "rows": per_f},
         "costliest_frequency_hz": longest[-1]["base_hz"],
         "costliest_frequency_steps": sum(r["steps"] for r in longest),
     }
@@ -294,22 +297,40 @@ def bench_curve(fmu_dir: Path, sizes: dict, repeat: int, log: Callable) -> dict:
                                   f"range, extrapolated per point to {freqs.size}"),
            "tolerance": dict(STITCHED_TOL), "runs": runs, "diagnostics": diag}
     if sizes["tuned"]:
-        opts = {"settle_guess": 3.0, "h_max": 0.016, "spp": 24,
-                "master": {"extrapolation": "max"}}
-        log("curve: tuned stitched stepped sine (context, non-default options)")
-        try:
-            with _instrument_master() as mruns:
+        # context rows (no goal), each one change away from the measured way
+        ctx = {
+            "python_loop": ("stitched", "stepped-sine", {"master": {"kernel": "python"}},
+                            "the same curve with the master's Python stepping loop"),
+            "previous_defaults": ("stitched", "stepped-sine", {
+                "spp": 64, "h_max": 0.004, "tolerance": 1e-10,
+                "master": {"extrapolation": 1}},
+                "the same curve with the options that were the defaults before "
+                "(extrapolation 1, 64 samples/period, h_max 4 ms, FMU rtol 1e-10)"),
+            "stitched_external_multisine": ("stitched-external", "multisine", {},
+                                            "mount + body FMUs, base from the master, "
+                                            "band multisines (defaults)"),
+        }
+        naive_med = statistics.median(r["naive_extrapolated_s"] for r in runs)
+        out["context"] = {}
+        for key, (asm, meth, opts, what) in ctx.items():
+            log(f"curve: context {key}")
+            try:
                 t0 = time.perf_counter()
-                res = E.transmissibility(MOUNT, freqs, method="stepped-sine",
-                                         assembly="stitched", fmu_dir=fmu_dir, **opts)
-                s = time.perf_counter() - t0
-            out["tuned"] = {"options": opts, "s": s,
-                            **_errors(res.response, res.closed_form),
-                            "speedup_vs_naive": statistics.median(
-                                r["naive_extrapolated_s"] for r in runs) / s,
-                            "diagnostics": _diagnose_runs(mruns, s)}
-        except Exception as exc:  # noqa: BLE001 - context only
-            out["tuned"] = {"options": opts, "error": f"{type(exc).__name__}: {exc}"}
+                res = E.transmissibility(MOUNT, freqs, method=meth, assembly=asm,
+                                         fmu_dir=fmu_dir, **opts)
+                sec = time.perf_counter() - t0
+                out["context"][key] = {"what": what, "assembly": asm, "method": meth,
+                                       "options": opts, "s": sec,
+                                       "comm_steps": int(res.info.get("communication_steps",
+                                                                      0)),
+                                       **_errors(res.response, res.closed_form),
+                                       "speedup_vs_naive": naive_med / sec}
+            except Exception as exc:  # noqa: BLE001 - context only
+                out["context"][key] = {"what": what, "error": f"{type(exc).__name__}: {exc}"}
+        fast_med = statistics.median(r["fast_s"] for r in runs)
+        py = out["context"].get("python_loop", {})
+        if "s" in py:
+            out["context"]["python_loop"]["compiled_loop_speedup"] = py["s"] / fast_med
     return out
 
 
@@ -323,10 +344,14 @@ def bench_master(fmu_dir: Path, sizes: dict, repeat: int, log: Callable) -> dict
     for k in range(repeat):
         log(f"master {k + 1}/{repeat}")
         row = {}
-        for tag, alg, xo in (("gs1", "gauss-seidel", 1), ("jacobi0", "jacobi", 0)):
+        for tag, alg, xo, kern in (("gs1", "gauss-seidel", 1, "auto"),
+                                   ("jacobi0", "jacobi", 0, "auto"),
+                                   ("gsmax", "gauss-seidel", "max", "auto"),
+                                   ("gs1_python", "gauss-seidel", 1, "python"),
+                                   ("jacobi0_python", "jacobi", 0, "python")):
             r = benchmark_overhead(mount=MOUNT, steps=sizes["master_steps"],
                                    repeats=sizes["master_repeats"], algorithm=alg,
-                                   extrapolation=xo, fmu_dir=str(fmu_dir))
+                                   extrapolation=xo, fmu_dir=str(fmu_dir), kernel=kern)
             for key in keep:
                 if r.get(key) is not None:
                     row[f"{tag}_{key}"] = r[key]
@@ -335,8 +360,12 @@ def bench_master(fmu_dir: Path, sizes: dict, repeat: int, log: Callable) -> dict
         runs.append(row)
     return {"mount": MOUNT, "steps": sizes["master_steps"], "step_s": 1e-3,
             "best_of": sizes["master_repeats"],
-            "configs": {"gs1": "gauss-seidel, extrapolation 1 (what the experiments use)",
-                        "jacobi0": "jacobi, extrapolation 0 (benchmark_overhead's default)"},
+            "configs": {"gs1": "gauss-seidel, extrapolation 1, compiled loop",
+                        "jacobi0": "jacobi, extrapolation 0 (benchmark_overhead's default), "
+                                   "compiled loop",
+                        "gsmax": "gauss-seidel, extrapolation max (what the experiments "
+                                 "use), compiled loop",
+                        "*_python": "the same with the master's Python loop"},
             "runs": runs}
 
 
@@ -728,17 +757,13 @@ def format_table(report: dict) -> str:
             for key, v in diag.items():
                 if key != "per_frequency":
                     lines.append(f"     {key:50s} {_fmt(v)}")
-        tuned = sec.get("tuned")
-        if tuned:
-            lines.append("   tuned stitched stepped sine (context, non-default options "
-                         f"{_fmt(tuned.get('options'))}):")
-            for key, v in tuned.items():
-                if key not in ("options", "diagnostics"):
-                    lines.append(f"     {key:50s} {_fmt(v)}")
-            td = tuned.get("diagnostics") or {}
-            for key in ("comm_steps_all_runs", "rerun_fraction", "master_us_per_comm_step"):
-                if key in td:
-                    lines.append(f"     {key:50s} {_fmt(td[key])}")
+        for key, row in (sec.get("context") or {}).items():
+            lines.append(f"   context {key}: {row.get('what', '')}")
+            for k2 in ("s", "speedup_vs_naive", "compiled_loop_speedup", "comm_steps",
+                       "max_magnitude_error", "max_phase_error_deg", "max_complex_error",
+                       "error"):
+                if k2 in row:
+                    lines.append(f"     {k2:50s} {_fmt(row[k2])}")
         for key in ("dask_cluster_start_s",):
             if key in sec:
                 lines.append(f"   {key:52s} {_fmt(sec[key]):>12s}")

@@ -22,7 +22,6 @@ from types import MappingProxyType
 from typing import Mapping, Optional
 
 import numpy as np
-from scipy import optimize
 
 MOUNTS = ("parallel", "series", "typeI", "typeII")
 
@@ -359,6 +358,8 @@ def exact_features(mount: str, fmin: float = 0.01, fmax: float = 100.0,
         raise ValueError("exact_features needs scalar parameters")
     if not (0 < fmin < fmax):
         raise ValueError("need 0 < fmin < fmax")
+
+    from scipy import optimize  # lazily: 0.4 s of import a sweep worker rarely needs
 
     def mag_x(xx):
         return float(np.abs(transmissibility(mount, np.exp(xx), **p)))

@@ -16,7 +16,6 @@ from dataclasses import dataclass
 from typing import Iterable, Optional
 
 import numpy as np
-from scipy import signal
 
 from .closedform import magnitude_phase
 
@@ -196,6 +195,7 @@ def h1_h2(u, y, fs: float, nperseg: int, noverlap: Optional[int] = None,
     where noise dominates (e.g. the series mount's -40 dB/decade tail).
     """
     kw = dict(fs=fs, window=window, nperseg=nperseg, noverlap=noverlap, detrend=detrend)
+    from scipy import signal  # lazily: 0.8 s of import only the Welch estimators need
     f, Puu = signal.welch(u, **kw)
     _, Pyy = signal.welch(y, **kw)
     _, Puy = signal.csd(u, y, **kw)     # E[conj(U) Y]

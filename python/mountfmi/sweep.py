@@ -31,9 +31,10 @@ Test hook: with the environment variable MOUNTFMI_SWEEP_STOP_AFTER=k the parent 
 abruptly (os._exit(75), no cleanup, no table) right after journaling its k-th task of
 this run: the tests use it to interrupt a sweep at a known point and then resume it.
 
-Executors: "local" runs serially when jobs == 1, else on a spawn-context
-ProcessPoolExecutor (safe with threads and on every platform; the worker function is a
-module-level function of this module). "dask" submits the same tasks to a
+Executors: "local" runs serially when jobs == 1, else on a ProcessPoolExecutor whose
+workers are forked where that is safe (Linux, no other thread in the parent) and
+spawned elsewhere (see _mp_context; the worker function is a module-level function of
+this module, so both work). "dask" submits the same tasks to a
 distributed scheduler; the FMUs are sent once to every worker (`Client.scatter`,
 broadcast) as bytes and written there, once per machine, into
 $TMPDIR/mountfmi-dask-fmus-<sha256 prefix>/ (kept for later sweeps with the same FMUs).
@@ -42,7 +43,7 @@ as a zip with `Client.upload_file`. Results are identical to a serial run: every
 is computed independently and the table is assembled in task order.
 
 Default jobs: all cores. For method="linearize" (about 10 ms of FMU work a curve) the
-process pool's start-up (spawn + imports, seconds) costs more than it saves; pass
+process pool's start-up (seconds where workers are spawned) costs more than it saves; pass
 jobs=1 there.
 """
 from __future__ import annotations
@@ -380,6 +381,20 @@ def _watch_parent(parent_pid: int, period: float = 0.5) -> None:
         time.sleep(period)
         if os.getppid() != parent_pid:  # parent gone (killed, os._exit): do not linger
             os._exit(1)
+
+
+def _mp_context():
+    """The process pool's start method: "fork" where it is safe -- Linux, and no other
+    thread in this process (no lock can be held across the fork) -- so workers start in
+    milliseconds with the parent's imports; else "spawn" (a fresh interpreter importing
+    numpy, fmpy and mountfmi: about a second a worker, which on a 12-curve study is a
+    third of the gain of a second worker).  MOUNTFMI_MP_START=spawn|fork overrides."""
+    import multiprocessing
+    method = os.environ.get("MOUNTFMI_MP_START")
+    if method not in ("spawn", "fork"):
+        method = ("fork" if sys.platform.startswith("linux") and threading.active_count() == 1
+                  else "spawn")
+    return multiprocessing.get_context(method)
 
 
 def _pool_init(parent_pid: int) -> None:
@@ -730,9 +745,10 @@ def _iter_results(plan: _Plan, todo: Sequence[Task]):
             except Exception as exc:  # noqa: BLE001 - reported per task
                 yield t, exc
         return
-    import multiprocessing
     from concurrent.futures import ProcessPoolExecutor, as_completed
-    ctx = multiprocessing.get_context("spawn")
+    ctx = _mp_context()
+    if ctx.get_start_method() == "fork":
+        _experiment()   # imported once here, inherited by every worker
     with ProcessPoolExecutor(max_workers=min(plan.jobs, len(todo)), mp_context=ctx,
                              initializer=_pool_init, initargs=(os.getpid(),)) as pool:
         futs = {pool.submit(run_task, t.to_dict(), fdir): t for t in todo}
@@ -823,8 +839,12 @@ def execute(plan: _Plan) -> SweepResult:
         stop = _stop_after()
         failures = []
         from tqdm import tqdm
+
+        class _Bar(tqdm):
+            monitor_interval = 0   # no monitor thread: the pool may fork (_mp_context)
+
         disable = None if plan.progress is None else (not plan.progress)
-        bar = tqdm(total=len(plan.tasks), initial=n_resumed, unit="curve", file=sys.stderr,
+        bar = _Bar(total=len(plan.tasks), initial=n_resumed, unit="curve", file=sys.stderr,
                    desc=f"sweep {plan.tasks[0].method}", disable=disable, leave=False)
         n_new = 0
         try:

@@ -1421,7 +1421,7 @@ def _raw_loop(master: "Master", steps: int, h: float) -> float:
 
 def benchmark_overhead(mount: str = "parallel", steps: int = 5000, repeats: int = 5,
                        algorithm: str = "jacobi", extrapolation=0,
-                       fmu_dir="fmus") -> dict:
+                       fmu_dir="fmus", kernel: str = "auto") -> dict:
     """Cost of the master's stepping loop against a bare Python loop of the same fmpy
     calls on the stitched 3-FMU quarter car, measured in one run (best of `repeats`,
     interleaved).
@@ -1432,6 +1432,7 @@ def benchmark_overhead(mount: str = "parallel", steps: int = 5000, repeats: int 
     "ratio" = master / bare, the times in seconds and per step in microseconds, and the
     FMI calls per step of both.  With extrapolation 0 it also times the floor, a loop of
     the same calls straight into ctypes with preallocated buffers ("ratio_to_raw_ctypes").
+    kernel: the master's stepping loop ("auto": compiled when available, "python").
     """
     from ..excitation import Sine
     from .assembly import quarter_car
@@ -1440,7 +1441,9 @@ def benchmark_overhead(mount: str = "parallel", steps: int = 5000, repeats: int 
     stop = steps * h
     derivs = extrapolation != 0
     best_m = best_b = best_f = math.inf
-    with Master(asm, algorithm=algorithm, extrapolation=extrapolation, step=h) as m:
+    with Master(asm, algorithm=algorithm, extrapolation=extrapolation, step=h,
+                kernel=kernel) as m:
+        compiled = m._klib is not None
         for _ in range(repeats):
             r = m.run(stop, record=["body.s"])
             best_m = min(best_m, r.stats.wall_time)
@@ -1454,5 +1457,6 @@ def benchmark_overhead(mount: str = "parallel", steps: int = 5000, repeats: int 
             "per_step_master_us": best_m / steps * 1e6,
             "per_step_bare_us": best_b / steps * 1e6,
             "fmi_calls_per_step_master": calls, "fmi_calls_per_step_bare": bare_calls,
+            "compiled_loop": compiled,
             "raw_ctypes_s": best_f if extrapolation == 0 else None,
             "ratio_to_raw_ctypes": best_m / best_f if extrapolation == 0 else None}
