@@ -501,9 +501,43 @@ def _sweep_tasks(kind: str):
     return sw.article_study(), "the article's study (12 curves x 200 points)"
 
 
+def _spin(n: int) -> int:
+    s = 0
+    for i in range(n):
+        s += i * i
+    return s
+
+
+def _parallel_ceiling(n: int = 3_000_000, repeat: int = 3) -> dict:
+    """What two processes can gain on this machine at best: the same CPU-bound pure
+    Python work twice in one process, and once each in two processes at a time (best
+    of `repeat`).  Shared cores, SMT siblings or a loaded host show here first."""
+    import multiprocessing
+    ctx = multiprocessing.get_context("fork" if sys.platform.startswith("linux") else "spawn")
+    serial = parallel = math.inf
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        _spin(n)
+        _spin(n)
+        serial = min(serial, time.perf_counter() - t0)
+        procs = [ctx.Process(target=_spin, args=(n,)) for _ in range(2)]
+        t0 = time.perf_counter()
+        for p in procs:
+            p.start()
+        for p in procs:
+            p.join()
+        parallel = min(parallel, time.perf_counter() - t0)
+    return {"serial_s": serial, "parallel_s": parallel, "ceiling": serial / parallel}
+
+
 def bench_sweep(fmu_dir: Path, sizes: dict, repeat: int, log: Callable) -> dict:
+    from . import closedform as cf
+    from . import experiment as E  # noqa: F401 - imported before timing, like the CLI
     from . import sweep as sw
     tasks, what = _sweep_tasks(sizes["sweep"])
+    # the summary's imports (scipy.optimize) are paid once per process; warm them so the
+    # first timed sweep (1 worker) does not carry them and flatter the ratio
+    cf.exact_features("series")
     runs = []
     out = {"tasks": len(tasks), "study": what, "method": tasks[0].method,
            "assembly": tasks[0].assembly, "plots": False}
@@ -556,6 +590,8 @@ def bench_sweep(fmu_dir: Path, sizes: dict, repeat: int, log: Callable) -> dict:
             with contextlib.suppress(Exception):
                 cluster.close()
     out["runs"] = runs
+    log("sweep: the machine's own two-process ceiling")
+    out["machine_two_process_ceiling"] = _parallel_ceiling()
     out["cpus"] = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
     if dask_note:
         out["dask"] = dask_note
@@ -767,6 +803,10 @@ def format_table(report: dict) -> str:
         for key in ("dask_cluster_start_s",):
             if key in sec:
                 lines.append(f"   {key:52s} {_fmt(sec[key]):>12s}")
+        ceil = sec.get("machine_two_process_ceiling")
+        if ceil:
+            lines.append(f"   {'machine two-process ceiling (pure CPU work)':52s} "
+                         f"{_fmt(ceil['ceiling']):>12s}")
         lines.append("")
     lines.append("== goals")
     for g in report["goals"]:

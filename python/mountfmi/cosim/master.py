@@ -408,6 +408,15 @@ class Master:
         except BaseException:
             self.close()
             raise
+        if self._klib is not None:
+            native = all(isinstance(f, ctypes._CFuncPtr) for u in self._units
+                         for f in (u.f_do, u.f_set, u.f_get, u.f_sid, u.f_god))
+            if not native:   # FMI 3 units run through fmi2-style Python shims
+                if kernel == "c":
+                    self.close()
+                    raise RuntimeError("kernel='c' needs FMI 2 FMUs (C entry points); "
+                                       "FMI 3 units are called through Python shims")
+                self._klib = None
         if self.variable_step:
             for u in self._units:
                 if not (u.can_state and u.can_vary):
