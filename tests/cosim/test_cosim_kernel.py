@@ -4,6 +4,9 @@ advance() (continuing a run) against one run to the same time.
 The compiled loop promises bitwise the results of the Python loop: same FMI calls in
 the same order, same float expressions.  These tests compare every recorded value
 exactly, over the configurations that build different operation lists."""
+import os
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -128,3 +131,48 @@ def test_kernel_can_be_disabled(monkeypatch):
     with Master(a, step=1e-3) as m:        # auto: the Python loop
         assert m._klib is None
         assert m.run(0.01, record=["body.s"]).t[-1] == 0.01
+
+
+def _fresh_kernel_state(monkeypatch, tmp_path):
+    monkeypatch.setattr(K, "_lib", None)
+    monkeypatch.setattr(K, "_status", "not loaded")
+    monkeypatch.delenv("MOUNTFMI_KERNEL", raising=False)
+    monkeypatch.setenv("MOUNTFMI_CACHE", str(tmp_path))
+
+
+@needs_kernel
+def test_kernel_cache_is_built_and_a_damaged_entry_rebuilt(monkeypatch, tmp_path):
+    _fresh_kernel_state(monkeypatch, tmp_path)
+    assert K.load() is not None
+    [so] = list(tmp_path.glob("kernel-*.so"))
+    so.unlink()       # the loaded library keeps its inode: never rewrite it in place
+    so.write_bytes(b"not an ELF file")          # damaged cache entry
+    # a new process (this one has the path loaded: dlopen would not look at the file)
+    code = "from mountfmi.cosim import kernel as K; K.load(); print(K.status())"
+    env = {**os.environ, "PYTHONPATH": str(Path(K.__file__).parents[2])}
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         env=env, timeout=120)
+    assert out.returncode == 0 and out.stdout.startswith("compiled"), out.stderr
+    assert so.read_bytes()[:4] == b"\x7fELF"
+
+
+def test_no_compiler_means_the_python_loop(monkeypatch, tmp_path):
+    _fresh_kernel_state(monkeypatch, tmp_path)
+    monkeypatch.setenv("PATH", str(tmp_path))    # no cc, no gcc
+    monkeypatch.delenv("CC", raising=False)
+    assert K.load() is None
+    assert "no C compiler" in K.status()
+    a = quarter_car("series", "stitched", fmu_dir=FMUS, base=Sine(1e-3, 1.0))
+    with Master(a, step=1e-3) as m:
+        assert m._klib is None and m.run(0.01).t[-1] == 0.01
+
+
+@pytest.mark.skipif(not (FMUS / "fmi3").is_dir(), reason="no fmus/fmi3")
+def test_fmi3_units_keep_the_python_loop():
+    a = quarter_car("series", "stitched-external", fmu_dir=FMUS / "fmi3", base=Sine(1e-3, 1.0))
+    with Master(a, step=1e-3) as m:
+        assert m._klib is None
+        assert np.isfinite(m.run(0.05, record=["body.s"])["body.s"]).all()
+    if K.load() is not None:
+        with pytest.raises(RuntimeError, match="FMI 2"):
+            Master(a, step=1e-3, kernel="c")

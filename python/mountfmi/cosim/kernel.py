@@ -32,12 +32,28 @@ _lib = None
 _status = "not loaded"
 
 
+def _private_tmp() -> Path:
+    """$TMPDIR/mountfmi-<uid>, created 0700 and refused unless it is ours alone: a
+    shared library loaded from a folder others can write to would run their code."""
+    d = Path(tempfile.gettempdir()) / f"mountfmi-{os.getuid()}"
+    d.mkdir(mode=0o700, exist_ok=True)
+    st = d.stat()
+    if st.st_uid != os.getuid() or st.st_mode & 0o022:
+        raise OSError(f"{d} is not private to this user")
+    return d
+
+
 def _cache_dir() -> Path:
     env = os.environ.get("MOUNTFMI_CACHE")
     if env:
         return Path(env)
     xdg = os.environ.get("XDG_CACHE_HOME")
-    return (Path(xdg) if xdg else Path.home() / ".cache") / "mountfmi"
+    if xdg:
+        return Path(xdg) / "mountfmi"
+    try:
+        return Path.home() / ".cache" / "mountfmi"
+    except (RuntimeError, KeyError):   # no HOME and no passwd entry
+        return _private_tmp()
 
 
 def _compiler():
@@ -91,11 +107,16 @@ def load():
         target = _cache_dir() / f"kernel-{digest}.so"
         if not target.exists():
             _build(target)
-        _lib = _declare(ctypes.CDLL(str(target)))
+        try:
+            lib = ctypes.CDLL(str(target))
+        except OSError:      # a damaged cache entry: rebuild it once
+            _build(target)
+            lib = ctypes.CDLL(str(target))
+        _lib = _declare(lib)
         if _lib.mf_kernel_version() != 1:
             raise OSError("kernel version mismatch")
         _status = f"compiled ({target})"
-    except (OSError, subprocess.SubprocessError) as exc:
+    except Exception as exc:  # noqa: BLE001 - any failure means the Python loop
         _lib = None
         _status = f"unavailable, Python loop used: {exc}"
     return _lib
