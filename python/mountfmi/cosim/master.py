@@ -56,6 +56,18 @@ point.
 
 Any failing FMI call raises `CosimError` naming the component, the call, the time and
 the FMU's last log message.
+
+Where the time goes: a communication step of the stitched quarter car is 14-18 FMI calls
+and a few dozen float copies.  Through ctypes from Python that is ~25 us a step, the
+FMUs' own work ~2 us; so fixed-step runs are handed to a compiled loop
+(mountfmi.cosim.kernel, kernel.c): `_step_program` translates `_macro` once into a list
+of operations (the same calls in the same order, the same float expressions), which the
+loop runs for whole runs, ~1 us a step of overhead.  Results are bitwise those of the
+Python loop (tests/cosim/test_cosim_kernel.py), which stays the fallback: no C compiler,
+FMI 3 units (called through Python shims), variable steps, or ``kernel="python"``.
+
+`advance(stop)` continues the run in progress (no reset, no re-initialization): an
+experiment that needs a longer record extends it instead of re-running from t = 0.
 """
 from __future__ import annotations
 
