@@ -35,6 +35,10 @@ JSON), each with its goals and pass/miss:
 4. ``sweep``    -- `sweep.run_sweep` throughput (curves/s) with 1 and 2 local worker
    processes and on a local Dask cluster (LocalCluster on 127.0.0.1, processes, 2
    workers); figures off (a fixed serial cost, not throughput). Goal: >= 1.8x with 2.
+   Each repeat also measures what two processes can gain on the machine at that moment
+   (the same pure-Python CPU work twice in one process vs. once in each of two:
+   ``machine_ceiling``) and reports ``efficiency_2_workers`` = speedup / ceiling; every
+   section records the hypervisor's CPU steal fraction (/proc/stat).
 5. ``exporter`` -- `export.package.build_all`: every FMU from the .mo sources into a
    temporary folder. Goal: < 30 s (``--quick`` builds two models; no goal then).
 
@@ -97,6 +101,23 @@ def _sizes(quick: bool) -> dict:
     return {"points": 200, "naive_points": 20, "master_steps": 5000, "master_repeats": 2,
             "fmu_steps": 5000, "sweep": "article", "exporter_models": None,
             "context": True, "tuned": True}
+
+
+def _cpu_times():
+    """(steal, total) jiffies of all CPUs from /proc/stat (Linux), else None."""
+    try:
+        with open("/proc/stat") as fh:
+            f = [int(x) for x in fh.readline().split()[1:]]
+    except (OSError, ValueError):
+        return None
+    return (f[7] if len(f) > 7 else 0), sum(f[:8])
+
+
+def _steal(c0, c1):
+    """Share of CPU time the hypervisor gave to other guests between two readings."""
+    if c0 is None or c1 is None or c1[1] <= c0[1]:
+        return None
+    return (c1[0] - c0[0]) / (c1[1] - c0[1])
 
 
 def _loadavg():
@@ -581,6 +602,10 @@ def bench_sweep(fmu_dir: Path, sizes: dict, repeat: int, log: Callable) -> dict:
                 row["speedup_2_workers"] = row["wall_s_1"] / row["wall_s_2"]
                 if "wall_s_dask" in row:
                     row["dask_speedup"] = row["wall_s_1"] / row["wall_s_dask"]
+                # what two processes could gain at this moment (other guests, steal)
+                ceil = _parallel_ceiling(n=1_500_000, repeat=2)["ceiling"]
+                row["machine_ceiling"] = ceil
+                row["efficiency_2_workers"] = row["speedup_2_workers"] / ceil
                 runs.append(row)
     finally:
         if client is not None:
@@ -590,8 +615,6 @@ def bench_sweep(fmu_dir: Path, sizes: dict, repeat: int, log: Callable) -> dict:
             with contextlib.suppress(Exception):
                 cluster.close()
     out["runs"] = runs
-    log("sweep: the machine's own two-process ceiling")
-    out["machine_two_process_ceiling"] = _parallel_ceiling()
     out["cpus"] = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
     if dask_note:
         out["dask"] = dask_note
@@ -690,11 +713,12 @@ def run_bench(quick: bool = False, repeat: Optional[int] = None, out=None,
                        "loadavg_start": _loadavg(), "quick": bool(quick), "repeat": repeat,
                        "fmu_dir": str(fdir), "statistic": "median over repeats",
                        "caveat": "wall-clock times on a shared machine: other jobs may "
-                                 "be running (see the load averages)"},
+                                 "be running (see the load averages and the CPU "
+                                 "steal fraction of each section)"},
               "sections": {}}
     for name in sections:
         t0 = time.perf_counter()
-        load0 = _loadavg()
+        load0, cpu0 = _loadavg(), _cpu_times()
         try:
             sec = _RUNNERS[name](fdir, sizes, repeat, log)
             sec["median"] = _medians(sec.get("runs", []))
@@ -705,6 +729,7 @@ def run_bench(quick: bool = False, repeat: Optional[int] = None, out=None,
             log(f"{name}: FAILED: {sec['error']}")
         sec["section_s"] = time.perf_counter() - t0
         sec["loadavg"] = [load0, _loadavg()]
+        sec["cpu_steal_fraction"] = _steal(cpu0, _cpu_times())
         report["sections"][name] = sec
     report["goals"] = _evaluate(report["sections"], quick)
     report["meta"]["loadavg_end"] = _loadavg()
@@ -803,10 +828,9 @@ def format_table(report: dict) -> str:
         for key in ("dask_cluster_start_s",):
             if key in sec:
                 lines.append(f"   {key:52s} {_fmt(sec[key]):>12s}")
-        ceil = sec.get("machine_two_process_ceiling")
-        if ceil:
-            lines.append(f"   {'machine two-process ceiling (pure CPU work)':52s} "
-                         f"{_fmt(ceil['ceiling']):>12s}")
+        if sec.get("cpu_steal_fraction") is not None:
+            lines.append(f"   {'cpu_steal_fraction (hypervisor, whole section)':52s} "
+                         f"{_fmt(sec['cpu_steal_fraction']):>12s}")
         lines.append("")
     lines.append("== goals")
     for g in report["goals"]:
