@@ -1223,11 +1223,12 @@ def transmissibility(mount: str, freq_hz, params: Optional[dict] = None,
     """T = X_body / Y_base of one mount over freq_hz by one method on one assembly.
 
     params: mount parameters (defaults from closedform.DEFAULTS; names checked against
-    the mount, values > 0). options (all optional): tolerance (FMU rtol, 1e-10), spp
-    (samples per period of the highest frequency of a run, 10), amplitude [m]; engine
-    ("direct" for monolithic, "master"); master={...} passed to cosim.Master (e.g.
-    algorithm, extrapolation); stepped sine: settle_tol, check_periods, fit_periods,
-    fade_periods, fade_max, h_max, max_time; multisine: band_ratio, max_offset,
+    the mount, values > 0). options (all optional): tolerance (FMU rtol; 1e-10 direct,
+    1e-8 master), spp (samples per period of the highest frequency of a run; 10 direct,
+    32 master), h_max, h_limit, amplitude [m]; engine ("direct" for monolithic,
+    "master"); master={...} passed to cosim.Master (e.g. algorithm, extrapolation --
+    "max" by default here --, kernel); stepped sine: settle_tol, check_periods,
+    fit_periods, fade_periods, fade_max, settle_guess, max_time; multisine: band_ratio, max_offset,
     conv_tol, max_periods, at ("lines" | "requested"); chirp: bursts; random: segments,
     signal ("blr" | "iso8608"), road_class, seed; impulse: record [s], window.
 
