@@ -243,3 +243,25 @@ def test_bode_figure_draws_the_data(tmp_path):
     np.testing.assert_allclose(mags[3]["y"], b.closed_form_magnitude)
     assert mags[3]["linestyle"] == "--" and mags[2]["linestyle"] == "-"
     np.testing.assert_allclose(phs[0]["y"], a.phase_deg)
+
+
+@pytest.mark.parametrize("opt, value, msg", [
+    ("h_max", -1.0, "h_max must be > 0"), ("h_limit", 0.0, "h_limit must be > 0"),
+    ("spp", "x", "spp must be a number"), ("spp", 2.5, "spp must be an integer"),
+    ("tolerance", float("nan"), "tolerance must be finite"),
+    ("band_ratio", 1.0, "band_ratio must be > 1"), ("settle_guess", -1, "settle_guess must be >= 0"),
+    ("check_periods", True, "check_periods must be a number"),
+])
+def test_numeric_options_are_checked_before_anything_runs(opt, value, msg):
+    with pytest.raises(ValueError, match=msg):
+        E.transmissibility("series", [1.0], method="stepped-sine", assembly="stitched",
+                           **{opt: value})
+
+
+@pytest.mark.parametrize("assembly", ["stitched", "stitched-external"])
+def test_a_diverging_coupling_is_an_error_not_a_number(assembly):
+    # h = 0.25 s: omega_n h = 2 at the quarter car's 8 rad/s -- the explicit coupling
+    # grows without bound; the experiment must say so instead of fitting the blow-up
+    with pytest.raises(RuntimeError, match="co-simulation diverged.*communication step 0.25"):
+        E.transmissibility("series", [0.1], method="stepped-sine", assembly=assembly,
+                           h_limit=0.25, h_max=0.25)

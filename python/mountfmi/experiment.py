@@ -701,13 +701,35 @@ class _MasterSession:
         rec = ["body.s"] + (["base.s"] if self.e.assembly == "stitched" else [])
         res = m.advance((self.k + n) * self.h, record=rec, record_interval=self.h)
         skip = 1 if self._t else 0   # the first row repeats the current point
-        self._t.append(np.asarray(res.t[skip:], float))
-        self._y.append(np.asarray(res.values["body.s"][skip:], float))
+        t_new = np.asarray(res.t[skip:], float)
+        y_new = np.asarray(res.values["body.s"][skip:], float)
         if "base.s" in res.values:   # the BaseExcitation FMU's own output
-            self._u.append(np.asarray(res.values["base.s"][skip:], float))
+            u_new = np.asarray(res.values["base.s"][skip:], float)
+            self._u.append(u_new)
+        else:
+            u_new = self.signal.s(t_new)
+        self._t.append(t_new)
+        self._y.append(y_new)
         self.k += n
         self.e.steps += n
         self._cache = None
+        self._check_bounded(t_new, u_new, y_new)
+
+    #: a base-excited quarter car's body moves a few times the base at most (|T| peaks
+    #: at ~3 for the lightest damping studied); far beyond means the explicit coupling
+    #: diverged, and its numbers must not reach a result
+    DIVERGED = 1e4
+
+    def _check_bounded(self, t, u, y):
+        self._umax = max(getattr(self, "_umax", 0.0), float(np.max(np.abs(u))) if u.size else 0.0)
+        ymax = float(np.max(np.abs(y))) if y.size else 0.0
+        if not np.isfinite(ymax) or ymax > self.DIVERGED * max(self._umax, 1e-300):
+            k = int(np.argmax(~np.isfinite(y) | (np.abs(y) > self.DIVERGED * self._umax)))
+            raise RuntimeError(
+                f"the co-simulation diverged: body.s = {y[k]:.3g} m at t = {t[k]:.6g} s is "
+                f"more than {self.DIVERGED:g} times the base amplitude {self._umax:.3g} m "
+                f"(communication step {self.h:.4g} s too large for the coupling; lower "
+                "h_limit / h_max or use extrapolation 0 or 1)")
 
     def arrays(self, last: Optional[int] = None):
         if not self._t:
@@ -814,6 +836,38 @@ _DEFAULTS = {
     # FMI 3 direct driver: FMU steps (inputs held at their means) per communication step
     "substeps": None,            # None: 3
 }
+
+
+#: numeric options and what they must be: "pos" a finite number > 0, "nonneg" >= 0,
+#: "int1" an integer >= 1, "int0" an integer >= 0, ">1" a finite number > 1
+_OPTION_KINDS = {
+    "tolerance": "pos", "amplitude": "pos", "spp": "int1", "h_limit": "pos", "h_max": "pos",
+    "fade_periods": "nonneg", "fade_max": "nonneg", "check_periods": "int1",
+    "settle_tol": "pos", "fit_periods": "int1", "max_time": "pos", "trend_degree": "int0",
+    "settle_guess": "nonneg", "band_ratio": ">1", "max_periods": "int1", "conv_tol": "pos",
+    "max_offset": "pos", "bursts": "int1", "segments": "int1", "record": "pos",
+    "decade_bands": ">1", "seed": "int0",
+}
+
+
+def _check_options(o: dict) -> None:
+    """A clear ValueError for a numeric option of the wrong kind (not a crash later)."""
+    for key, kind in _OPTION_KINDS.items():
+        v = o.get(key)
+        if v is None:
+            continue
+        if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)):
+            raise ValueError(f"option {key} must be a number, not {v!r}")
+        if not math.isfinite(float(v)):
+            raise ValueError(f"option {key} must be finite, not {v!r}")
+        if kind.startswith("int") and float(v) != int(v):
+            raise ValueError(f"option {key} must be an integer, not {v!r}")
+        low_ok = {"pos": v > 0, "nonneg": v >= 0, "int1": v >= 1, "int0": v >= 0,
+                  ">1": v > 1}[kind]
+        if not low_ok:
+            need = {"pos": "> 0", "nonneg": ">= 0", "int1": ">= 1", "int0": ">= 0",
+                    ">1": "> 1"}[kind]
+            raise ValueError(f"option {key} must be {need}, not {v!r}")
 
 
 def _detrended_phasor(t, y, f, degree):
@@ -1277,6 +1331,7 @@ def transmissibility(mount: str, freq_hz, params: Optional[dict] = None,
         o["settle_tol"] = 1e-6 if direct else 1e-5
     if o["conv_tol"] is None:
         o["conv_tol"] = 1e-5 if direct else 1e-4
+    _check_options(o)
     if o["at"] not in ("lines", "requested"):
         raise ValueError(f"option at must be 'lines' or 'requested', not {o['at']!r}")
     if o["signal"] not in ("blr", "iso8608"):

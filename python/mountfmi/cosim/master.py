@@ -1226,9 +1226,11 @@ class Master:
         fail_k, fail_op = ctypes.c_long(-1), ctypes.c_long(-1)
         run = self._klib.mf_kernel_run
         ext = bool(self._ext_cols)
-        starts = range(k0, n, chunk) if ext else [k0]
-        for kb in starts:
-            ke = min(kb + chunk, n) if ext else n
+        # external signals: the Python loop's chunks (same numbers); otherwise pieces
+        # of 64 k steps, so Ctrl-C is seen between them
+        step_chunk = chunk if ext else 1 << 16
+        for kb in range(k0, n, step_chunk):
+            ke = min(kb + step_chunk, n)
             if ext:
                 ev = np.ascontiguousarray(self._ev_array(grid[kb + 1 - k0:kb + 1 - k0 + chunk]))
                 ev_ptr, cols = ev.ctypes.data, ev.shape[1]
