@@ -265,3 +265,17 @@ def test_a_diverging_coupling_is_an_error_not_a_number(assembly):
     with pytest.raises(RuntimeError, match="co-simulation diverged.*communication step 0.25"):
         E.transmissibility("series", [0.1], method="stepped-sine", assembly=assembly,
                            h_limit=0.25, h_max=0.25)
+
+
+@pytest.mark.parametrize("method", ["multisine", "stepped-sine"])
+def test_direct_driver_compiled_loop_is_bitwise_the_python_loop(method, monkeypatch):
+    from mountfmi.cosim import kernel as K
+    if K.load() is None:
+        pytest.skip(K.status())
+    f = np.geomspace(0.5, 50.0, 12)
+    fast = E.transmissibility("typeII", f, method=method)
+    monkeypatch.setattr(K, "load", lambda: None)       # the Python loop
+    slow = E.transmissibility("typeII", f, method=method)
+    assert np.array_equal(fast.frequency_hz, slow.frequency_hz)
+    assert np.array_equal(fast.response, slow.response)
+    assert fast.info["communication_steps"] == slow.info["communication_steps"]

@@ -400,6 +400,30 @@ class _DirectMonolithic:
         self._setDer = dll.fmi2SetRealInputDerivatives
         self._fresh = True
         self.steps = 0
+        self._kernel = self._kernel_program()
+
+    def _kernel_program(self):
+        """The FMI 2 step of _DirectSession.advance as a program for the compiled loop
+        of mountfmi.cosim.kernel (None: not available, the Python loop runs): input
+        derivatives and the next inputs from a per-step table, doStep, getReal."""
+        try:
+            from .cosim import kernel as K
+        except ImportError:
+            return None
+        lib = K.load()
+        if lib is None or not all(isinstance(f, ctypes._CFuncPtr) for f in (
+                self._doStep, self._setReal, self._getReal, self._setDer)):
+            return None
+        a, c = K.address, K.address(self.inst.component)
+        v6, v2, y = self._val6, self._val2, self._y
+        ops = [("ext", 0, a(v6) + 8 * j, j) for j in range(6)]
+        ops += [("sid", 0, a(self._setDer), c, a(self._dvr), 6, a(self._dord), a(v6)),
+                ("dostep", 0, a(self._doStep), c, 1),
+                ("ext", 1, a(v2), 6), ("ext", 1, a(v2) + 8, 7),
+                ("set", 1, a(self._setReal), c, a(self._uvr), 2, a(v2)),
+                ("get", 1, a(self._getReal), c, a(self._yvr), 1, a(y))]
+        rec = [("rec", 1, 0, a(y))]
+        return lib, K.program(ops), len(ops), K.program(rec), len(rec), K.CALL_NAMES
 
     def _init_fmi3(self):
         from fmpy import fmi3
@@ -487,6 +511,14 @@ class _DirectSession:
         s1, s2, s3 = _cubic_coefficients(s, h)
         v1, v2, v3 = _cubic_coefficients(v, h)
         sS, sV = s[3::3], v[3::3]
+        if r._kernel is not None:
+            y = self._advance_compiled(n, k0, h, (s1, v1, s2, v2, s3, v3, sS, sV))
+            r.steps += n
+            self.k += n
+            self._t.append((k0 + 1 + np.arange(n)) * h)
+            self._u.append(sS)
+            self._y.append(y)
+            return
         comp = r.inst.component
         uvr, dvr, dord, yvr = r._uvr, r._dvr, r._dord, r._yvr
         val2, val6, ybuf = r._val2, r._val6, r._y
@@ -509,6 +541,22 @@ class _DirectSession:
         self._t.append((k0 + 1 + np.arange(n)) * h)
         self._u.append(sS)
         self._y.append(y)
+
+    def _advance_compiled(self, n, k0, h, columns):
+        """The loop below in mountfmi.cosim.kernel: the same calls with the same values
+        (the table holds what the Python loop copies into its buffers), so the same
+        numbers; setReal and getReal statuses are checked too."""
+        from .cosim.kernel import OP, run
+        r = self.r
+        lib, ops, nops, rops, nrops, names = r._kernel
+        table = np.ascontiguousarray(np.column_stack(columns))
+        out = np.empty((n, 1))
+        st, nrec, _, k, i = run(lib, ops, nops, rops, nrops, 0.0, h, 0.0, k0, k0 + n, -1, 1,
+                                True, table, k0 + 1, out)
+        if st != 0:
+            t = (k + (1 if i < nops and ops[i, 1] else 0)) * h
+            r._fail(names.get(int(ops[i, 0]) if i < nops else OP["get"], "kernel"), t)
+        return out[:, 0]
 
     def arrays(self, last: Optional[int] = None):
         """(t, u, y) of all samples so far (or of the last `last` samples)."""

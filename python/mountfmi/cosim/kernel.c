@@ -113,12 +113,14 @@ static int run_ops(const uint64_t *ops, long nops, double t, double t1, double h
 }
 
 /* Steps k_begin .. k_end-1 of a fixed-step run t_k = t0 + k h (t_n = stop).
+ * The step passed to the FMUs is t_k+1 - t_k (the master's grid), or h itself when
+ * const_h (the experiment's single-FMU driver).
  * ev: the external-signal table, row j for t_(ev_base + j); rec_out: rows of width
  * rec_width written for every step whose k + 1 is a multiple of `every` or n.
  * Returns 0, or the failing FMI status (-1: a corrupt operation) with fail_k, fail_op. */
 int mf_kernel_run(const uint64_t *ops, long nops, const uint64_t *rec_ops, long nrec_ops,
                   double t0, double h, double stop, long k_begin, long k_end, long n,
-                  long every, const double *ev, long ev_base, long ev_cols,
+                  long every, int const_h, const double *ev, long ev_base, long ev_cols,
                   double *rec_out, long rec_width, long *n_rec, double *inv_h,
                   long *fail_k, long *fail_op)
 {
@@ -126,15 +128,16 @@ int mf_kernel_run(const uint64_t *ops, long nops, const uint64_t *rec_ops, long 
     for (k = k_begin; k < k_end; k++) {
         double t = t0 + (double)k * h;
         double t1 = (k + 1 == n) ? stop : t0 + (double)(k + 1) * h;
+        double hk = const_h ? h : t1 - t;
         const double *ev1 = ev ? ev + (k + 1 - ev_base) * ev_cols : NULL;
-        int st = run_ops(ops, nops, t, t1, t1 - t, inv_h, ev1, NULL, fail_op);
+        int st = run_ops(ops, nops, t, t1, hk, inv_h, ev1, NULL, fail_op);
         if (st != 0) {
             *fail_k = k;
             return st;
         }
         if ((k + 1) % every == 0 || k + 1 == n) {
             double *row = rec_out + (*n_rec) * rec_width;
-            st = run_ops(rec_ops, nrec_ops, t, t1, t1 - t, inv_h, ev1, row, fail_op);
+            st = run_ops(rec_ops, nrec_ops, t, t1, hk, inv_h, ev1, row, fail_op);
             if (st != 0) {
                 *fail_k = k;
                 *fail_op += nops;  /* record ops are numbered after the step ops */
@@ -146,4 +149,4 @@ int mf_kernel_run(const uint64_t *ops, long nops, const uint64_t *rec_ops, long 
     return 0;
 }
 
-int mf_kernel_version(void) { return 1; }
+int mf_kernel_version(void) { return 2; }

@@ -19,15 +19,59 @@ import subprocess
 import tempfile
 from pathlib import Path
 
-__all__ = ["load", "status", "OP", "WIDTH", "CFLAGS"]
+import numpy as np
+
+__all__ = ["load", "status", "OP", "WIDTH", "CFLAGS", "VERSION", "CALL_NAMES", "program",
+           "address", "run"]
 
 WIDTH = 8
+VERSION = 2
 OP = {"memmove": 0, "copy": 1, "ext": 2, "diff": 3, "lin": 4, "poly2": 5, "poly3": 6,
       "dostep": 7, "set": 8, "sid": 9, "get": 10, "god": 11, "invh": 12, "rec": 13}
 #: -ffp-contract=off: no fused multiply-add, so the loop's arithmetic is the Python one's
 CFLAGS = ["-O2", "-shared", "-fPIC", "-ffp-contract=off", "-fno-fast-math"]
 
+#: the FMI 2 call each calling operation reports when it fails
+CALL_NAMES = {OP["dostep"]: "fmi2DoStep", OP["set"]: "fmi2SetReal",
+              OP["sid"]: "fmi2SetRealInputDerivatives", OP["get"]: "fmi2GetReal",
+              OP["god"]: "fmi2GetRealOutputDerivatives"}
+
 _SOURCE = Path(__file__).with_name("kernel.c")
+
+
+def address(obj) -> int:
+    """The C address of a ctypes array, function pointer or fmi2Component."""
+    if isinstance(obj, int):
+        return obj
+    if isinstance(obj, ctypes._CFuncPtr):
+        return ctypes.cast(obj, ctypes.c_void_p).value
+    if isinstance(obj, ctypes.c_void_p):
+        return int(obj.value)
+    return ctypes.addressof(obj)
+
+
+def program(ops) -> np.ndarray:
+    """Operations [(name, tsel, p1, ...)] as the kernel's uint64 table (n, WIDTH)."""
+    arr = np.zeros((max(1, len(ops)), WIDTH), dtype=np.uint64)
+    for i, (name, tsel, *p) in enumerate(ops):
+        arr[i, :2 + len(p)] = (OP[name], tsel, *[int(x) for x in p])
+    return arr
+
+
+def run(lib, ops, nops, rec_ops, nrec, t0, h, stop, k_begin, k_end, n, every, const_h,
+        ev, ev_base, out, inv_h=0.0):
+    """One call of mf_kernel_run; returns (status, records written, inv_h, failing
+    step, failing operation index)."""
+    n_rec = ctypes.c_long(0)
+    ih = ctypes.c_double(inv_h)
+    fk, fo = ctypes.c_long(-1), ctypes.c_long(-1)
+    ev_ptr, cols = (None, 0) if ev is None else (ev.ctypes.data, ev.shape[1])
+    st = lib.mf_kernel_run(ops.ctypes.data, nops, rec_ops.ctypes.data, nrec, float(t0),
+                           float(h), float(stop), k_begin, k_end, n, every, int(const_h),
+                           ev_ptr, ev_base, cols, out.ctypes.data, out.shape[1],
+                           ctypes.byref(n_rec), ctypes.byref(ih), ctypes.byref(fk),
+                           ctypes.byref(fo))
+    return st, n_rec.value, ih.value, fk.value, fo.value
 _lib = None
 _status = "not loaded"
 
@@ -84,7 +128,7 @@ def _build(target: Path) -> None:
 def _declare(lib):
     f = lib.mf_kernel_run
     vp, L, d = ctypes.c_void_p, ctypes.c_long, ctypes.c_double
-    f.argtypes = [vp, L, vp, L, d, d, d, L, L, L, L, vp, L, L, vp, L,
+    f.argtypes = [vp, L, vp, L, d, d, d, L, L, L, L, ctypes.c_int, vp, L, L, vp, L,
                   ctypes.POINTER(L), ctypes.POINTER(d), ctypes.POINTER(L), ctypes.POINTER(L)]
     f.restype = ctypes.c_int
     lib.mf_kernel_version.restype = ctypes.c_int
@@ -113,7 +157,7 @@ def load():
             _build(target)
             lib = ctypes.CDLL(str(target))
         _lib = _declare(lib)
-        if _lib.mf_kernel_version() != 1:
+        if _lib.mf_kernel_version() != VERSION:
             raise OSError("kernel version mismatch")
         _status = f"compiled ({target})"
     except Exception as exc:  # noqa: BLE001 - any failure means the Python loop

@@ -1030,10 +1030,7 @@ class Master:
     def _program_owners(self, ops):
         """For each operation: the unit (by DoStep/Set/Get function pointer and
         component) and the FMI call name it reports on failure."""
-        from .kernel import OP
-        names = {OP["dostep"]: "fmi2DoStep", OP["set"]: "fmi2SetReal",
-                 OP["sid"]: "fmi2SetRealInputDerivatives", OP["get"]: "fmi2GetReal",
-                 OP["god"]: "fmi2GetRealOutputDerivatives"}
+        from .kernel import CALL_NAMES as names
         by_c = {_cval(u.c): u for u in self._units}
         return [(by_c.get(op[3]) if op[0] in names else None, names.get(op[0], "kernel"),
                  op[1]) for op in ops]
@@ -1215,43 +1212,34 @@ class Master:
     def _run_kernel(self, grid, k0, n, h, stop, every, plan, chunk):
         """Steps k0 .. n-1 in the compiled loop (see kernel.c); the same external-signal
         chunks as the Python loop, so the same numbers."""
+        from .kernel import run as krun
         ops, owners = self._step_program()
         rops, nrops, rowners = self._record_program(plan)
         width = max(1, len(plan))
         ks = np.arange(k0 + 1, n + 1)
         rec_k = ks[(ks % every == 0) | (ks == n)]
         out = np.empty((len(rec_k), width))
-        n_rec = ctypes.c_long(0)
-        inv_h = ctypes.c_double(self._inv_h)
-        fail_k, fail_op = ctypes.c_long(-1), ctypes.c_long(-1)
-        run = self._klib.mf_kernel_run
+        written = 0
         ext = bool(self._ext_cols)
         # external signals: the Python loop's chunks (same numbers); otherwise pieces
         # of 64 k steps, so Ctrl-C is seen between them
         step_chunk = chunk if ext else 1 << 16
         for kb in range(k0, n, step_chunk):
             ke = min(kb + step_chunk, n)
-            if ext:
-                ev = np.ascontiguousarray(self._ev_array(grid[kb + 1 - k0:kb + 1 - k0 + chunk]))
-                ev_ptr, cols = ev.ctypes.data, ev.shape[1]
-            else:
-                ev, ev_ptr, cols = None, None, 0
-            st = run(ops.ctypes.data, len(ops), rops.ctypes.data, nrops, float(self._seg[0]),
-                     h, stop, kb, ke, n, every, ev_ptr, kb + 1, cols, out.ctypes.data, width,
-                     ctypes.byref(n_rec), ctypes.byref(inv_h), ctypes.byref(fail_k),
-                     ctypes.byref(fail_op))
+            ev = (np.ascontiguousarray(self._ev_array(grid[kb + 1 - k0:kb + 1 - k0 + chunk]))
+                  if ext else None)
+            st, nr, self._inv_h, k, i = krun(self._klib, ops, len(ops), rops, nrops,
+                                             self._seg[0], h, stop, kb, ke, n, every, False,
+                                             ev, kb + 1, out[written:], self._inv_h)
+            written += nr
             if st != 0:
-                self._inv_h = inv_h.value
-                k = fail_k.value
-                i = fail_op.value
                 unit, call, tsel = (owners + rowners)[i] if 0 <= i < len(owners) + nrops \
                     else (None, "kernel", 0)
                 t = float(grid[k - k0 + tsel])
                 if unit is None:
                     raise CosimError("master", "kernel", t, f"operation {i} failed ({st})")
                 unit.fail(call, t, st)
-        self._inv_h = inv_h.value
-        return grid[rec_k - k0], out[:n_rec.value]
+        return grid[rec_k - k0], out[:written]
 
     # ---------------------------------------------------------- variable step
     def _save(self):
