@@ -36,8 +36,10 @@ JSON), each with its goals and pass/miss:
    processes and on a local Dask cluster (LocalCluster on 127.0.0.1, processes, 2
    workers); figures off (a fixed serial cost, not throughput). Goal: >= 1.8x with 2.
    Each repeat also measures what two processes can gain on the machine at that moment
-   (the same pure-Python CPU work twice in one process vs. once in each of two:
-   ``machine_ceiling``) and reports ``efficiency_2_workers`` = speedup / ceiling; every
+   (the same work twice in one process vs. once in each of two, interpreter-bound and
+   vectorised floating point: ``machine_ceiling_python`` / ``_numpy``) and what this
+   workload allows, ``workload_ceiling_2_workers`` = 2 x (task compute alone) / (task
+   compute with two workers), with ``pool_efficiency_2_workers`` = speedup / that; every
    section records the hypervisor's CPU steal fraction (/proc/stat).
 5. ``exporter`` -- `export.package.build_all`: every FMU from the .mo sources into a
    temporary folder. Goal: < 30 s (``--quick`` builds two models; no goal then).
@@ -523,32 +525,46 @@ def _sweep_tasks(kind: str):
 
 
 def _spin(n: int) -> int:
+    """Interpreter-bound work (what a Python stepping loop is)."""
     s = 0
     for i in range(n):
         s += i * i
     return s
 
 
-def _parallel_ceiling(n: int = 3_000_000, repeat: int = 3) -> dict:
-    """What two processes can gain on this machine at best: the same CPU-bound pure
-    Python work twice in one process, and once each in two processes at a time (best
-    of `repeat`).  Shared cores, SMT siblings or a loaded host show here first."""
+def _vector_fp(n: int) -> float:
+    """Vectorised floating-point work (what numpy FFTs and compiled FMU loops are)."""
+    x = np.linspace(0.0, 1.0, 20000)
+    for _ in range(n):
+        x = np.sin(x) * 1.0001 + 0.1
+    return float(x[0])
+
+
+def _parallel_ceiling(scale: float = 1.0, repeat: int = 2) -> dict:
+    """What two processes can gain on this machine at best: the same work twice in one
+    process vs. once in each of two at a time (best of `repeat`), for interpreter-bound
+    and for vectorised floating-point work.  On this 2-vCPU VM the two differ (about 1.9x
+    and 1.4-1.6x): the vCPUs share floating-point resources on the host."""
     import multiprocessing
     ctx = multiprocessing.get_context("fork" if sys.platform.startswith("linux") else "spawn")
-    serial = parallel = math.inf
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        _spin(n)
-        _spin(n)
-        serial = min(serial, time.perf_counter() - t0)
-        procs = [ctx.Process(target=_spin, args=(n,)) for _ in range(2)]
-        t0 = time.perf_counter()
-        for p in procs:
-            p.start()
-        for p in procs:
-            p.join()
-        parallel = min(parallel, time.perf_counter() - t0)
-    return {"serial_s": serial, "parallel_s": parallel, "ceiling": serial / parallel}
+    out = {}
+    for key, fn, n in (("python", _spin, int(2_000_000 * scale)),
+                       ("numpy", _vector_fp, int(200 * scale))):
+        serial = parallel = math.inf
+        for _ in range(repeat):
+            t0 = time.perf_counter()
+            fn(n)
+            fn(n)
+            serial = min(serial, time.perf_counter() - t0)
+            procs = [ctx.Process(target=fn, args=(n,)) for _ in range(2)]
+            t0 = time.perf_counter()
+            for p in procs:
+                p.start()
+            for p in procs:
+                p.join()
+            parallel = min(parallel, time.perf_counter() - t0)
+        out[key] = serial / parallel
+    return out
 
 
 def bench_sweep(fmu_dir: Path, sizes: dict, repeat: int, log: Callable) -> dict:
@@ -602,10 +618,16 @@ def bench_sweep(fmu_dir: Path, sizes: dict, repeat: int, log: Callable) -> dict:
                 row["speedup_2_workers"] = row["wall_s_1"] / row["wall_s_2"]
                 if "wall_s_dask" in row:
                     row["dask_speedup"] = row["wall_s_1"] / row["wall_s_dask"]
-                # what two processes could gain at this moment (other guests, steal)
-                ceil = _parallel_ceiling(n=1_500_000, repeat=2)["ceiling"]
-                row["machine_ceiling"] = ceil
-                row["efficiency_2_workers"] = row["speedup_2_workers"] / ceil
+                # what two processes could gain at this moment (other guests, steal),
+                # and what this workload allows: each task's compute with two workers
+                # running against its compute alone
+                ceil = _parallel_ceiling(scale=0.75)
+                row["machine_ceiling_python"] = ceil["python"]
+                row["machine_ceiling_numpy"] = ceil["numpy"]
+                if row.get("task_compute_s_2"):
+                    wl = 2.0 * row["task_compute_s_1"] / row["task_compute_s_2"]
+                    row["workload_ceiling_2_workers"] = wl
+                    row["pool_efficiency_2_workers"] = row["speedup_2_workers"] / wl
                 runs.append(row)
     finally:
         if client is not None:
