@@ -7,6 +7,7 @@ import zipfile
 REPO = pathlib.Path(__file__).resolve().parents[2]
 FMU_DIR = REPO / "fmus"
 FMI2_FMUS = sorted(p.stem for p in FMU_DIR.glob("*.fmu"))
+FMI3_FMUS = sorted(p.stem for p in (FMU_DIR / "fmi3").glob("*.fmu"))
 
 
 def extract(name, dest):
@@ -35,4 +36,29 @@ def extract(name, dest):
                   "parameters": by_cau("parameter")},
         "starts": starts,
         "names": {int(v.get("valueReference")): v.get("name") for v in svs},
+    }
+
+
+def extract3(name, dest):
+    """The same facts for fmus/fmi3/<name>.fmu (FMI 3.0 model description)."""
+    root = pathlib.Path(dest) / ("fmi3-" + name)
+    if not root.exists():
+        with zipfile.ZipFile(FMU_DIR / "fmi3" / (name + ".fmu")) as z:
+            z.extractall(root)
+    md = ET.parse(root / "modelDescription.xml").getroot()
+    ident = md.find("CoSimulation").get("modelIdentifier")
+    fvs = list(md.find("ModelVariables"))
+    vrs = [int(v.get("valueReference")) for v in fvs]
+    by_cau = lambda c: [int(v.get("valueReference")) for v in fvs if v.get("causality") == c]
+    ms = md.find("ModelStructure")
+    derivatives = [int(u.get("valueReference")) for u in ms.findall("ContinuousStateDerivative")]
+    of = {int(v.get("valueReference")): v for v in fvs}
+    states = [int(of[d].get("derivative")) for d in derivatives]
+    outs = [int(u.get("valueReference")) for u in ms.findall("Output")]
+    return {
+        "name": name, "root": str(root), "guid": md.get("instantiationToken"),
+        "so": str(root / "binaries" / "x86_64-linux" / (ident + ".so")),
+        "model": {"vrs": vrs, "nx": len(states), "inputs": by_cau("input"),
+                  "outputs": outs, "states": states, "derivatives": derivatives,
+                  "parameters": by_cau("parameter")},
     }
