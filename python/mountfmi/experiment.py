@@ -857,14 +857,16 @@ _DEFAULTS = {
     "amplitude": 1e-3,           # base displacement amplitude [m] (per line: total rms)
     "spp": None,                 # samples per period of the highest frequency of a run
                                  # (None: 10 direct; 32 master, whose default
-                                 # extrapolation "max" is third order: ~(w h)^3/24)
+                                 # extrapolation "max" is third order: ~(w h)^3/24;
+                                 # 64 master with FMI 3, whose inputs are held)
     "h_limit": None,             # master: absolute cap on the step [s] whatever the
                                  # relaxation of h_max below 1 Hz (None: 0.05 s, the
                                  # coupling's stability: omega_n h = 0.4 at the
                                  # quarter car's 8 rad/s; 0.2 s diverges)
     "h_max": None,               # largest communication step [s] (None: 0.05 direct
                                  # for stepped sine only; 0.016 master, every method,
-                                 # relaxed to h_max / f_top below 1 Hz up to h_limit)
+                                 # relaxed to h_max / f_top below 1 Hz up to h_limit;
+                                 # 0.004 master with FMI 3)
     # stepped sine
     "fade_periods": 10.0, "fade_max": 5.0, "check_periods": 3,
     "settle_tol": None,          # None: 1e-6 direct, 1e-5 master
@@ -1365,10 +1367,13 @@ def transmissibility(mount: str, freq_hz, params: Optional[dict] = None,
     o = dict(_DEFAULTS)
     o.update(options)
     direct = (engine or ("direct" if assembly == "monolithic" else "master")) == "direct"
+    # FMI 3 through the master: no input derivatives, every coupling input is held over
+    # the step (first order), so the small steps of the first-order coupling
+    held = fmi == 3 and not direct
     if o["spp"] is None:
-        o["spp"] = 10 if direct else 32
+        o["spp"] = 10 if direct else (64 if held else 32)
     if o["h_max"] is None:
-        o["h_max"] = 0.05 if direct else 0.016
+        o["h_max"] = 0.05 if direct else (0.004 if held else 0.016)
     if o["h_limit"] is None:
         o["h_limit"] = 0.05
     if o["tolerance"] is None:

@@ -168,11 +168,16 @@ def test_no_compiler_means_the_python_loop(monkeypatch, tmp_path):
 
 
 @pytest.mark.skipif(not (FMUS / "fmi3").is_dir(), reason="no fmus/fmi3")
-def test_fmi3_units_keep_the_python_loop():
-    a = quarter_car("series", "stitched-external", fmu_dir=FMUS / "fmi3", base=Sine(1e-3, 1.0))
-    with Master(a, step=1e-3) as m:
-        assert m._klib is None
-        assert np.isfinite(m.run(0.05, record=["body.s"])["body.s"]).all()
-    if K.load() is not None:
-        with pytest.raises(RuntimeError, match="FMI 2"):
-            Master(a, step=1e-3, kernel="c")
+@needs_kernel
+@pytest.mark.parametrize("kind", ["stitched", "stitched-external"])
+@pytest.mark.parametrize("extrapolation", [0, 1, "max"])
+def test_fmi3_units_in_the_compiled_loop_are_bitwise_the_python_loop(kind, extrapolation):
+    out = {}
+    for kernel in ("python", "c"):
+        a = quarter_car("series", kind, fmu_dir=FMUS / "fmi3", base=Sine(1e-3, 2.0))
+        with Master(a, step=1e-3, extrapolation=extrapolation, kernel=kernel) as m:
+            assert (m._klib is not None) == (kernel == "c")
+            out[kernel] = m.run(1.0, record=["body.s", "mount.f_a"], record_interval=2e-3)
+    assert np.array_equal(out["python"].t, out["c"].t)
+    for name in ("body.s", "mount.f_a"):
+        assert np.array_equal(out["python"][name], out["c"][name]), name

@@ -12,6 +12,7 @@
  * Operation layout: MF_OP_WIDTH 64-bit words [code, tsel, p1 .. p6]; tsel says which
  * time a failing call is reported at (0: t_k, 1: t_k+1).
  */
+#include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
 #include <string.h>
@@ -21,7 +22,9 @@
 enum {
     OP_MEMMOVE = 0, OP_COPY = 1, OP_EXT = 2, OP_DIFF = 3, OP_LIN = 4, OP_POLY2 = 5,
     OP_POLY3 = 6, OP_DOSTEP = 7, OP_SET = 8, OP_SID = 9, OP_GET = 10, OP_GOD = 11,
-    OP_INVH = 12, OP_REC = 13
+    OP_INVH = 12, OP_REC = 13,
+    /* FMI 3.0 entry points (different argument lists; FMI 3 has no input derivatives) */
+    OP_DOSTEP3 = 14, OP_SET3 = 15, OP_GET3 = 16, OP_GOD3 = 17
 };
 
 typedef int (*do_step_t)(void *, double, double, int);
@@ -29,6 +32,10 @@ typedef int (*set_real_t)(void *, const unsigned int *, size_t, const double *);
 typedef int (*get_real_t)(void *, const unsigned int *, size_t, double *);
 typedef int (*set_rid_t)(void *, const unsigned int *, size_t, const int *, const double *);
 typedef int (*get_rod_t)(void *, const unsigned int *, size_t, const int *, double *);
+typedef int (*do_step3_t)(void *, double, double, bool, bool *, bool *, bool *, double *);
+typedef int (*set_f64_t)(void *, const unsigned int *, size_t, const double *, size_t);
+typedef int (*get_f64_t)(void *, const unsigned int *, size_t, double *, size_t);
+typedef int (*get_od3_t)(void *, const unsigned int *, size_t, const int *, double *, size_t);
 
 #define P(i) ((void *)(uintptr_t)op[(i) + 1])
 #define D(i) ((double *)(uintptr_t)op[(i) + 1])
@@ -93,6 +100,24 @@ static int run_ops(const uint64_t *ops, long nops, double t, double t1, double h
             st = ((get_rod_t)P(1))(P(2), (const unsigned int *)P(3), (size_t)op[5],
                                    (const int *)P(5), (double *)P(6));
             break;
+        case OP_DOSTEP3: {  /* the step's event/early-return outputs are not used */
+            bool event = false, terminate = false, early = false;
+            double last = 0.0;
+            st = ((do_step3_t)P(1))(P(2), t, h, op[4] != 0, &event, &terminate, &early, &last);
+            break;
+        }
+        case OP_SET3:
+            st = ((set_f64_t)P(1))(P(2), (const unsigned int *)P(3), (size_t)op[5],
+                                   (const double *)P(5), (size_t)op[5]);
+            break;
+        case OP_GET3:
+            st = ((get_f64_t)P(1))(P(2), (const unsigned int *)P(3), (size_t)op[5],
+                                   (double *)P(5), (size_t)op[5]);
+            break;
+        case OP_GOD3:
+            st = ((get_od3_t)P(1))(P(2), (const unsigned int *)P(3), (size_t)op[5],
+                                   (const int *)P(5), (double *)P(6), (size_t)op[5]);
+            break;
         case OP_INVH:
             *inv_h = 1.0 / h;
             break;
@@ -149,4 +174,4 @@ int mf_kernel_run(const uint64_t *ops, long nops, const uint64_t *rec_ops, long 
     return 0;
 }
 
-int mf_kernel_version(void) { return 2; }
+int mf_kernel_version(void) { return 3; }

@@ -25,16 +25,19 @@ __all__ = ["load", "status", "OP", "WIDTH", "CFLAGS", "VERSION", "CALL_NAMES", "
            "address", "run"]
 
 WIDTH = 8
-VERSION = 2
+VERSION = 3
 OP = {"memmove": 0, "copy": 1, "ext": 2, "diff": 3, "lin": 4, "poly2": 5, "poly3": 6,
-      "dostep": 7, "set": 8, "sid": 9, "get": 10, "god": 11, "invh": 12, "rec": 13}
+      "dostep": 7, "set": 8, "sid": 9, "get": 10, "god": 11, "invh": 12, "rec": 13,
+      "dostep3": 14, "set3": 15, "get3": 16, "god3": 17}
 #: -ffp-contract=off: no fused multiply-add, so the loop's arithmetic is the Python one's
 CFLAGS = ["-O2", "-shared", "-fPIC", "-ffp-contract=off", "-fno-fast-math"]
 
 #: the FMI 2 call each calling operation reports when it fails
 CALL_NAMES = {OP["dostep"]: "fmi2DoStep", OP["set"]: "fmi2SetReal",
               OP["sid"]: "fmi2SetRealInputDerivatives", OP["get"]: "fmi2GetReal",
-              OP["god"]: "fmi2GetRealOutputDerivatives"}
+              OP["god"]: "fmi2GetRealOutputDerivatives", OP["dostep3"]: "fmi3DoStep",
+              OP["set3"]: "fmi3SetFloat64", OP["get3"]: "fmi3GetFloat64",
+              OP["god3"]: "fmi3GetOutputDerivatives"}
 
 _SOURCE = Path(__file__).with_name("kernel.c")
 

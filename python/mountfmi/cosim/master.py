@@ -324,6 +324,26 @@ class _Interp:
                 u.fail("fmi2SetRealInputDerivatives", t, st)
 
 
+def _kernel_entries(u: _Unit):
+    """{role: (kernel operation, C function)} of a unit for the compiled loop, or None.
+    FMI 2: the fmi2 functions the Python loop calls; FMI 3: the raw fmi3 functions under
+    the adapter's fmi2-style shims (the same calls the shims make; FMI 3 has no input
+    derivatives, so no "sid")."""
+    if getattr(u.inst, "fmi_version", 2) == 3:
+        raw = u.inst._fmu._functions
+        e = {"dostep": ("dostep3", raw.get("fmi3DoStep")),
+             "set": ("set3", raw.get("fmi3SetFloat64")),
+             "get": ("get3", raw.get("fmi3GetFloat64")),
+             "god": ("god3", raw.get("fmi3GetOutputDerivatives")), "sid": (None, None)}
+    else:
+        e = {"dostep": ("dostep", u.f_do), "set": ("set", u.f_set), "get": ("get", u.f_get),
+             "god": ("god", u.f_god), "sid": ("sid", u.f_sid)}
+    need = ("dostep", "set", "get") + (("god",) if u.need_rod else ())
+    if not all(isinstance(e[r][1], ctypes._CFuncPtr) for r in need):
+        return None
+    return e
+
+
 def _cval(c) -> int:
     """The address of an fmi2Component (fmpy keeps an int or a c_void_p)."""
     return int(c) if isinstance(c, int) else int(c.value)
@@ -421,13 +441,12 @@ class Master:
             self.close()
             raise
         if self._klib is not None:
-            native = all(isinstance(f, ctypes._CFuncPtr) for u in self._units
-                         for f in (u.f_do, u.f_set, u.f_get, u.f_sid, u.f_god))
-            if not native:   # FMI 3 units run through fmi2-style Python shims
+            self._kentries = {u.name: _kernel_entries(u) for u in self._units}
+            if not all(self._kentries.values()):
                 if kernel == "c":
                     self.close()
-                    raise RuntimeError("kernel='c' needs FMI 2 FMUs (C entry points); "
-                                       "FMI 3 units are called through Python shims")
+                    raise RuntimeError("kernel='c': an FMU's entry points are not plain "
+                                       "C functions the compiled loop can call")
                 self._klib = None
         if self.variable_step:
             for u in self._units:
@@ -938,6 +957,13 @@ class Master:
         def emit(code, tsel, *p):
             ops.append((OP[code], tsel) + tuple(int(x) for x in p))
 
+        def emit_call(u, role, tsel, *p):
+            """The unit's function for role (fmi2 or fmi3 operation) with arguments p."""
+            code, f = self._kentries[u.name][role]
+            if code is None:
+                raise RuntimeError(f"{u.name}: no {role} entry point for the compiled loop")
+            emit(code, tsel, fn(f), *p)
+
         def group_set(g, tsel=1):
             u = g.unit
             c = _cval(u.c)
@@ -945,7 +971,7 @@ class Master:
                 emit("copy", tsel, a(g.vals, k), a(Y, gi))
             for k, col in g.copy_e:
                 emit("ext", tsel, a(g.vals, k), col)
-            emit("set", tsel, fn(u.f_set), c, ad(g.vr), g.n, ad(g.vals))
+            emit_call(u, "set", tsel, c, ad(g.vr), g.n, ad(g.vals))
             if g.nr:
                 rid_only(g, tsel)
 
@@ -957,16 +983,16 @@ class Master:
                 emit("diff", tsel, a(g.r_vals, k), a(Yd, gi), a(Ydp, gi))
             for k, col in g.rcopy_e:
                 emit("ext", tsel, a(g.r_vals, k), col)
-            emit("sid", tsel, fn(u.f_sid), _cval(u.c), ad(g.r_vr), g.nr, ad(g.r_ord),
+            emit_call(u, "sid", tsel, _cval(u.c), ad(g.r_vr), g.nr, ad(g.r_ord),
                  ad(g.r_vals))
 
         def unit_get(u):
-            emit("get", 1, fn(u.f_get), _cval(u.c), ad(u.out_vr), u.n_out, ad(u.y))
+            emit_call(u, "get", 1, _cval(u.c), ad(u.out_vr), u.n_out, ad(u.y))
             if u.need_rod:
                 rod_only(u)
 
         def rod_only(u):
-            emit("god", 1, fn(u.f_god), _cval(u.c), ad(u.out_vr), u.n_out, ad(u.rod_order),
+            emit_call(u, "god", 1, _cval(u.c), ad(u.out_vr), u.n_out, ad(u.rod_order),
                  ad(u.yd))
 
         def group_like_set(obj):
@@ -988,7 +1014,7 @@ class Master:
                 if it.n_hold:
                     for k, gi in it.hold:
                         emit("copy", 0, a(it.hold_vals, k), a(Y, gi))
-                    emit("set", 0, fn(u.f_set), c, ad(it.hold_vr), it.n_hold, ad(it.hold_vals))
+                    emit_call(u, "set", 0, c, ad(it.hold_vr), it.n_hold, ad(it.hold_vals))
                 if it.nr:
                     vals, d0s = it.group.vals, it.group.r_vals
                     for k, gi, kv in it.lin:
@@ -1000,9 +1026,9 @@ class Master:
                         else:
                             emit("poly3", 0, a(it.r_vals, k), a(Y, gi), a(vals, kv),
                                  a(d0s, kd), a(Yd, gi))
-                    emit("sid", 0, fn(u.f_sid), c, ad(it.r_vr), it.nr, ad(it.r_ord),
+                    emit_call(u, "sid", 0, c, ad(it.r_vr), it.nr, ad(it.r_ord),
                          ad(it.r_vals))
-            emit("dostep", 0, fn(u.f_do), c, 1)
+            emit_call(u, "dostep", 0, c, 1)
             if u.early is not None and consistent:
                 group_set(u.early)
             if u.n_out:
@@ -1039,8 +1065,9 @@ class Master:
         from .kernel import OP, WIDTH
         ops = []
         for u in self._extra_units:
-            ops.append((OP["get"], 1, ctypes.cast(u.f_get, ctypes.c_void_p).value,
-                        _cval(u.c), ctypes.addressof(u.extra_vr), len(u.extra_names),
+            code, f = self._kentries[u.name]["get"]
+            ops.append((OP[code], 1, ctypes.cast(f, ctypes.c_void_p).value, _cval(u.c),
+                        ctypes.addressof(u.extra_vr), len(u.extra_names),
                         ctypes.addressof(u.extra_buf)))
         for slot, (buf, i) in enumerate(plan):
             ops.append((OP["rec"], 1, slot, ctypes.addressof(buf) + 8 * i))
@@ -1180,7 +1207,7 @@ class Master:
         grid[-1] = stop
         chunk = 4096
         block = None
-        if self._klib is not None:
+        if self._klib is not None and self._kernel_ready():
             block = self._run_kernel(grid, k0, n, h, stop, every, plan, chunk)
         else:
             gl = grid.tolist()
@@ -1208,6 +1235,18 @@ class Master:
         stats.min_step = min(h, float(grid[-1] - grid[-2]))
         stats.max_step = h
         return block
+
+    def _kernel_ready(self) -> bool:
+        """Whether the step compiles to kernel operations (else the Python loop, or an
+        error with kernel='c')."""
+        try:
+            self._step_program()
+            return True
+        except RuntimeError:
+            if self.kernel == "c":
+                raise
+            self._klib = None
+            return False
 
     def _run_kernel(self, grid, k0, n, h, stop, every, plan, chunk):
         """Steps k0 .. n-1 in the compiled loop (see kernel.c); the same external-signal
