@@ -64,7 +64,8 @@ FMUs' own work ~2 us; so fixed-step runs are handed to a compiled loop
 of operations (the same calls in the same order, the same float expressions), which the
 loop runs for whole runs, ~1 us a step of overhead.  Results are bitwise those of the
 Python loop (tests/cosim/test_cosim_kernel.py), which stays the fallback: no C compiler,
-FMI 3 units (called through Python shims), variable steps, or ``kernel="python"``.
+variable steps, or ``kernel="python"``.  FMI 3 units run in it through their raw fmi3
+functions (the calls the adapter's fmi2-style shims make).
 
 `advance(stop)` continues the run in progress (no reset, no re-initialization): an
 experiment that needs a longer record extends it instead of re-running from t = 0.
