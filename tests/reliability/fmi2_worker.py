@@ -22,12 +22,14 @@ Abstract arguments are resolved against the model: ["v", i] = the i-th value ref
 """
 
 import ctypes as C
-import json
 import math
 import sys
 
+from fuzz_common import (ALLOWED_STATUS, ME_ARRAY_CALLS, STATE_CALLS, BaseRunner,  # noqa: F401
+                         Seq, arr, check, expand, free_states, main, me_array_call,
+                         state_call)
+
 OK, WARNING, DISCARD, ERROR, FATAL, PENDING = range(6)
-ALLOWED_STATUS = {OK, WARNING, DISCARD, ERROR}
 # Calls that the runtime README documents as working in the Error state.
 ALLOWED_IN_ERROR = {"reset", "set_debug_logging", "get_real", "get_integer", "get_boolean",
                     "get_string", "get_fmustate", "set_fmustate", "free_fmustate",
@@ -108,34 +110,15 @@ CB = Callbacks(LOGGER(_log), ALLOC(C.cast(libc.calloc, C.c_void_p).value),
                FREE(C.cast(libc.free, C.c_void_p).value), STEPFIN(), None)
 
 
-def arr(ctype, values):
-    return (ctype * max(len(values), 1))(*values)
-
-
-def expand(calls):
-    """["roundtrip", [mutation, pos]] = get, serialize, (mutate,) deserialize, set state."""
-    out = []
-    for name, a in calls:
-        if name == "roundtrip":
-            out += [["get_fmustate", [0]], ["serialize", [0, 0]],
-                    ["deserialize", [0, a[0], a[1], 1]], ["set_fmustate", [1]]]
-        else:
-            out.append([name, a])
-    return out
-
-
-class Runner:
-    def __init__(self, lib, guid, model):
-        self.lib, self.guid, self.m = lib, guid, model
-
-    def vr(self, a):
-        kind, n = a
-        if kind == "x":
-            return n & 0xFFFFFFFF
-        pool = {"v": "vrs", "i": "inputs", "p": "parameters", "o": "outputs", "s": "states",
-                "d": "derivatives"}[kind]
-        pool = self.m[pool] or self.m["vrs"]
-        return pool[n % len(pool)]
+class Runner(BaseRunner):
+    STATE_FUNCS = ("fmi2GetFMUstate", "fmi2SetFMUstate", "fmi2FreeFMUstate",
+                   "fmi2SerializedFMUstateSize", "fmi2SerializeFMUstate",
+                   "fmi2DeSerializeFMUstate")
+    ME_FUNCS = {"set_continuous_states": "fmi2SetContinuousStates",
+                "get_derivatives": "fmi2GetDerivatives",
+                "get_event_indicators": "fmi2GetEventIndicators",
+                "get_continuous_states": "fmi2GetContinuousStates",
+                "get_nominals": "fmi2GetNominalsOfContinuousStates"}
 
     def run(self, seq):
         """Returns a list of violations (empty = fine) and the statuses."""
@@ -149,10 +132,7 @@ class Runner:
             if seq.get("guid_ok", True) and kind in (0, 1):
                 violations.append([-1, "instantiate", "NULL for a valid GUID and type"])
             return violations, statuses
-        errored = False
-        t_cur = 0.0
-        snaps = {}       # slot -> (pointer, errored, t_cur)
-        blobs = {}       # slot -> (bytes, errored, t_cur)
+        q = Seq()        # Error state, current time, FMU states and their serializations
         try:
             for i, (name, a) in enumerate(expand(seq["calls"])):
                 finite = []   # ctypes arrays whose values must be finite on OK
@@ -160,7 +140,7 @@ class Runner:
                 if name == "setup_experiment":
                     st = lib.fmi2SetupExperiment(c, a[0], a[1], a[2], a[3], a[4])
                     if st in (OK, WARNING):
-                        t_cur = a[2]
+                        q.t_cur = a[2]
                 elif name == "enter_init":
                     st = lib.fmi2EnterInitializationMode(c)
                 elif name == "exit_init":
@@ -170,7 +150,7 @@ class Runner:
                 elif name == "reset":
                     st = lib.fmi2Reset(c)
                     if st == OK:
-                        errored, t_cur = False, 0.0
+                        q.errored, q.t_cur = False, 0.0
                 elif name == "cancel_step":
                     st = lib.fmi2CancelStep(c)
                 elif name == "set_debug_logging":
@@ -198,10 +178,10 @@ class Runner:
                     st = lib.fmi2SetString(c, arr(C.c_uint, vrs), len(vrs),
                                            arr(C.c_char_p, [b"x"] * len(vrs)))
                 elif name == "do_step":
-                    t = t_cur if a[0] is None else a[0]
+                    t = q.t_cur if a[0] is None else a[0]
                     st = lib.fmi2DoStep(c, t, a[1], a[2])
                     if st in (OK, WARNING):
-                        t_cur = t + a[1]
+                        q.t_cur = t + a[1]
                 elif name == "set_input_derivatives":
                     vrs = [self.vr(v) for v, _, _ in a]
                     st = lib.fmi2SetRealInputDerivatives(
@@ -213,72 +193,8 @@ class Runner:
                     st = lib.fmi2GetRealOutputDerivatives(
                         c, arr(C.c_uint, vrs), len(vrs), arr(C.c_int, [o for _, o in a]), out)
                     finite.append(out[:len(vrs)])
-                elif name == "get_fmustate":
-                    slot = a[0]
-                    p = C.c_void_p(snaps[slot][0]) if slot in snaps else C.c_void_p()
-                    st = lib.fmi2GetFMUstate(c, C.byref(p))
-                    if st in (OK, WARNING) and p.value:
-                        snaps[slot] = (p.value, errored, t_cur)
-                elif name == "set_fmustate":
-                    if a[0] in snaps:
-                        p, e, t = snaps[a[0]]
-                        st = lib.fmi2SetFMUstate(c, C.c_void_p(p))
-                        if st in (OK, WARNING):
-                            errored, t_cur = e, t
-                    else:
-                        st = lib.fmi2SetFMUstate(c, None)
-                elif name == "free_fmustate":
-                    if a[0] in snaps:
-                        p = C.c_void_p(snaps[a[0]][0])
-                        st = lib.fmi2FreeFMUstate(c, C.byref(p))
-                        if st in (OK, WARNING):
-                            del snaps[a[0]]
-                    else:
-                        p = C.c_void_p()
-                        st = lib.fmi2FreeFMUstate(c, C.byref(p))
-                elif name == "serialized_size":
-                    n = C.c_size_t(0)
-                    st = lib.fmi2SerializedFMUstateSize(
-                        c, C.c_void_p(snaps[a[0]][0]) if a[0] in snaps else None, C.byref(n))
-                elif name == "serialize":
-                    slot, delta = a
-                    if slot in snaps:
-                        p, e, t = snaps[slot]
-                        n = C.c_size_t(0)
-                        s1 = lib.fmi2SerializedFMUstateSize(c, C.c_void_p(p), C.byref(n))
-                        if s1 not in ALLOWED_STATUS:
-                            st = s1
-                        elif s1 == OK:
-                            size = max(0, n.value + delta)   # delta < 0: too small a buffer
-                            buf = C.create_string_buffer(max(size, 1))
-                            st = lib.fmi2SerializeFMUstate(c, C.c_void_p(p), buf, size)
-                            if st in (OK, WARNING):
-                                blobs[slot] = (buf.raw[:size], e, t)
-                        else:
-                            st = s1
-                    else:
-                        st = lib.fmi2SerializeFMUstate(c, None, C.create_string_buffer(8), 8)
-                elif name == "deserialize":
-                    slot, mutation, pos, into = a
-                    if slot in blobs:
-                        data, e, t = blobs[slot]
-                        data = bytearray(data)
-                        if mutation == "flip" and data:
-                            data[pos % len(data)] ^= 1 << (pos % 8)
-                        elif mutation == "truncate":
-                            data = data[:pos % max(len(data), 1)]
-                        elif mutation == "extend":
-                            data += b"\0" * (1 + pos % 16)
-                    else:
-                        data, e, t = bytearray(b"\x01" * (pos % 300)), None, None
-                        mutation = "garbage"
-                    p = C.c_void_p(snaps[into][0]) if into in snaps else C.c_void_p()
-                    st = lib.fmi2DeSerializeFMUstate(c, bytes(data), len(data), C.byref(p))
-                    if st in (OK, WARNING) and p.value:
-                        if mutation not in ("none",):
-                            violations.append([i, name, "corrupted/garbage serialized state "
-                                               "(%s) accepted with status %d" % (mutation, st)])
-                        snaps[into] = (p.value, e, t)
+                elif name in STATE_CALLS:
+                    st = state_call(self.f, c, name, a, q, i, violations)
                 elif name == "directional_derivative":
                     unk, kn, dv = a
                     u = [self.vr(v) for v in unk]
@@ -309,65 +225,18 @@ class Runner:
                     st = lib.fmi2CompletedIntegratorStep(c, a[0], C.byref(e1), C.byref(e2))
                 elif name == "set_time":
                     st = lib.fmi2SetTime(c, a[0])
-                elif name in ("set_continuous_states", "set_continuous_states_nx"):
-                    xs = a if name == "set_continuous_states" else \
-                        ((a or [0.0]) * (m["nx"] + 1))[:m["nx"]]
-                    st = lib.fmi2SetContinuousStates(c, arr(C.c_double, xs), len(xs))
-                elif name in ("get_derivatives", "get_event_indicators", "get_continuous_states",
-                              "get_nominals"):
-                    n = m["nx"] + a[0]
-                    n = max(n, 0)
-                    out = (C.c_double * max(n, 1))()
-                    f = {"get_derivatives": lib.fmi2GetDerivatives,
-                         "get_event_indicators": lib.fmi2GetEventIndicators,
-                         "get_continuous_states": lib.fmi2GetContinuousStates,
-                         "get_nominals": lib.fmi2GetNominalsOfContinuousStates}[name]
-                    st = f(c, out, n)
-                    finite.append(out[:n])
+                elif name in ME_ARRAY_CALLS or name.startswith("set_continuous_states"):
+                    st = me_array_call(self.me, c, name, a, m["nx"], finite)
                 else:
                     raise ValueError("unknown call " + name)
 
                 statuses.append(st)
-                if st not in ALLOWED_STATUS:
-                    violations.append([i, name, "status %r" % st])
-                if st == OK:
-                    for vals in finite:
-                        if not all(math.isfinite(x) for x in vals):
-                            violations.append([i, name, "non-finite value with fmi2OK: %r"
-                                               % (vals,)])
-                if errored and name not in ALLOWED_IN_ERROR and st != ERROR:
-                    violations.append([i, name, "accepted (status %d) in the Error state" % st])
-                if st == ERROR and name != "set_fmustate":
-                    errored = True
-                elif st == ERROR:
-                    errored = True
+                check(i, name, st, finite, q, ALLOWED_IN_ERROR, violations, 2)
         finally:
-            for p, _, _ in list(snaps.values()):
-                q = C.c_void_p(p)
-                lib.fmi2FreeFMUstate(c, C.byref(q))
+            free_states(self.f, c, q)
             lib.fmi2FreeInstance(c)
         return violations, statuses
 
 
-def main():
-    batch_path, result_path = sys.argv[1], sys.argv[2]
-    with open(batch_path) as f:
-        batch = json.load(f)
-    lib = load(batch["so"])
-    runner = Runner(lib, batch["guid"], batch["model"])
-    results = []
-    with open(result_path + ".progress", "w") as prog:
-        for k, seq in enumerate(batch["sequences"]):
-            prog.write("%d\n" % k)
-            prog.flush()
-            del _messages[:]
-            violations, statuses = runner.run(seq)
-            results.append({"violations": violations, "n_calls": len(statuses),
-                            "statuses": statuses,
-                            "messages": list(_messages) if violations else []})
-    with open(result_path, "w") as f:
-        json.dump(results, f)
-
-
 if __name__ == "__main__":
-    main()
+    main(sys.argv, load, Runner, _messages)

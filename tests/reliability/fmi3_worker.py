@@ -11,12 +11,13 @@ nominals and the output derivatives).  Abstract value references as in fmi2_work
 """
 
 import ctypes as C
-import json
 import math
 import sys
 
+from fuzz_common import (ME_ARRAY_CALLS, STATE_CALLS, BaseRunner, Seq, arr,  # noqa: F401
+                         check, expand, free_states, main, me_array_call, state_call)
+
 OK, WARNING, DISCARD, ERROR, FATAL = range(5)
-ALLOWED_STATUS = {OK, WARNING, DISCARD, ERROR}
 # fmi3.c: the masks M_ANY_BUT_FATAL, M_LIFECYCLE, M_GET, M_ME_GET, M_NOMINALS, M_COUNTS and
 # M_OUT_DER include the Error state; every other function must refuse there
 ALLOWED_IN_ERROR = {"reset", "set_debug_logging", "get_float64", "get_int32", "get_boolean",
@@ -94,34 +95,15 @@ def _log(env, status, category, message):
 LOG = LOGMSG(_log)
 
 
-def arr(ctype, values):
-    return (ctype * max(len(values), 1))(*values)
-
-
-def expand(calls):
-    """["roundtrip", [mutation, pos]] = get, serialize, (mutate,) deserialize, set state."""
-    out = []
-    for name, a in calls:
-        if name == "roundtrip":
-            out += [["get_fmustate", [0]], ["serialize", [0, 0]],
-                    ["deserialize", [0, a[0], a[1], 1]], ["set_fmustate", [1]]]
-        else:
-            out.append([name, a])
-    return out
-
-
-class Runner:
-    def __init__(self, lib, token, model):
-        self.lib, self.token, self.m = lib, token, model
-
-    def vr(self, a):
-        kind, n = a
-        if kind == "x":
-            return n & 0xFFFFFFFF
-        pool = {"v": "vrs", "i": "inputs", "p": "parameters", "o": "outputs", "s": "states",
-                "d": "derivatives"}[kind]
-        pool = self.m[pool] or self.m["vrs"]
-        return pool[n % len(pool)]
+class Runner(BaseRunner):
+    STATE_FUNCS = ("fmi3GetFMUState", "fmi3SetFMUState", "fmi3FreeFMUState",
+                   "fmi3SerializedFMUStateSize", "fmi3SerializeFMUState",
+                   "fmi3DeserializeFMUState")
+    ME_FUNCS = {"set_continuous_states": "fmi3SetContinuousStates",
+                "get_derivatives": "fmi3GetContinuousStateDerivatives",
+                "get_event_indicators": "fmi3GetEventIndicators",
+                "get_continuous_states": "fmi3GetContinuousStates",
+                "get_nominals": "fmi3GetNominalsOfContinuousStates"}
 
     def instantiate(self, seq):
         token = (self.token if seq.get("guid_ok", True) else "{00000000-bad-token}").encode()
@@ -141,9 +123,7 @@ class Runner:
             if seq.get("guid_ok", True) and not seq.get("event_mode", 0):
                 violations.append([-1, "instantiate", "NULL for a valid token"])
             return violations, statuses
-        errored = False
-        t_cur = 0.0
-        snaps, blobs = {}, {}
+        q = Seq()        # Error state, current time, FMU states and their serializations
         b = [C.c_bool() for _ in range(5)]
         dnext = C.c_double()
         try:
@@ -153,7 +133,7 @@ class Runner:
                 if name == "enter_init":
                     st = lib.fmi3EnterInitializationMode(c, a[0], a[1], a[2], a[3], a[4])
                     if st in (OK, WARNING):
-                        t_cur = a[2]
+                        q.t_cur = a[2]
                 elif name == "exit_init":
                     st = lib.fmi3ExitInitializationMode(c)
                 elif name == "terminate":
@@ -161,7 +141,7 @@ class Runner:
                 elif name == "reset":
                     st = lib.fmi3Reset(c)
                     if st == OK:
-                        errored, t_cur = False, 0.0
+                        q.errored, q.t_cur = False, 0.0
                 elif name == "set_debug_logging":
                     cats = [s.encode() for s in a[1]]
                     st = lib.fmi3SetDebugLogging(c, bool(a[0]), len(cats), arr(C.c_char_p, cats))
@@ -205,11 +185,11 @@ class Runner:
                     n = C.c_size_t(0)
                     st = lib.fmi3GetNumberOfVariableDependencies(c, self.vr(a[0]), C.byref(n))
                 elif name == "do_step":
-                    t = t_cur if a[0] is None else a[0]
+                    t = q.t_cur if a[0] is None else a[0]
                     st = lib.fmi3DoStep(c, t, a[1], bool(a[2]), C.byref(b[0]), C.byref(b[1]),
                                         C.byref(b[2]), C.byref(dnext))
                     if st in (OK, WARNING):
-                        t_cur = t + a[1]
+                        q.t_cur = t + a[1]
                         finite.append([dnext.value])
                 elif name == "get_output_derivatives":
                     vrs = [self.vr(v) for v, _ in a]
@@ -218,70 +198,8 @@ class Runner:
                         c, arr(C.c_uint, vrs), len(vrs), arr(C.c_int, [o for _, o in a]), out,
                         len(vrs))
                     finite.append(out[:len(vrs)])
-                elif name == "get_fmustate":
-                    slot = a[0]
-                    p = C.c_void_p(snaps[slot][0]) if slot in snaps else C.c_void_p()
-                    st = lib.fmi3GetFMUState(c, C.byref(p))
-                    if st in (OK, WARNING) and p.value:
-                        snaps[slot] = (p.value, errored, t_cur)
-                elif name == "set_fmustate":
-                    if a[0] in snaps:
-                        p, e, t = snaps[a[0]]
-                        st = lib.fmi3SetFMUState(c, C.c_void_p(p))
-                        if st in (OK, WARNING):
-                            errored, t_cur = e, t
-                    else:
-                        st = lib.fmi3SetFMUState(c, None)
-                elif name == "free_fmustate":
-                    if a[0] in snaps:
-                        p = C.c_void_p(snaps[a[0]][0])
-                        st = lib.fmi3FreeFMUState(c, C.byref(p))
-                        if st in (OK, WARNING):
-                            del snaps[a[0]]
-                    else:
-                        p = C.c_void_p()
-                        st = lib.fmi3FreeFMUState(c, C.byref(p))
-                elif name == "serialized_size":
-                    n = C.c_size_t(0)
-                    st = lib.fmi3SerializedFMUStateSize(
-                        c, C.c_void_p(snaps[a[0]][0]) if a[0] in snaps else None, C.byref(n))
-                elif name == "serialize":
-                    slot, delta = a
-                    if slot in snaps:
-                        p, e, t = snaps[slot]
-                        n = C.c_size_t(0)
-                        s1 = lib.fmi3SerializedFMUStateSize(c, C.c_void_p(p), C.byref(n))
-                        if s1 == OK:
-                            size = max(0, n.value + delta)
-                            buf = C.create_string_buffer(max(size, 1))
-                            st = lib.fmi3SerializeFMUState(c, C.c_void_p(p), buf, size)
-                            if st in (OK, WARNING):
-                                blobs[slot] = (buf.raw[:size], e, t)
-                        else:
-                            st = s1
-                    else:
-                        st = lib.fmi3SerializeFMUState(c, None, C.create_string_buffer(8), 8)
-                elif name == "deserialize":
-                    slot, mutation, pos, into = a
-                    if slot in blobs:
-                        data, e, t = blobs[slot]
-                        data = bytearray(data)
-                        if mutation == "flip" and data:
-                            data[pos % len(data)] ^= 1 << (pos % 8)
-                        elif mutation == "truncate":
-                            data = data[:pos % max(len(data), 1)]
-                        elif mutation == "extend":
-                            data += b"\0" * (1 + pos % 16)
-                    else:
-                        data, e, t = bytearray(b"\x01" * (pos % 300)), None, None
-                        mutation = "garbage"
-                    p = C.c_void_p(snaps[into][0]) if into in snaps else C.c_void_p()
-                    st = lib.fmi3DeserializeFMUState(c, bytes(data), len(data), C.byref(p))
-                    if st in (OK, WARNING) and p.value:
-                        if mutation != "none":
-                            violations.append([i, name, "corrupted/garbage serialized state "
-                                               "(%s) accepted with status %d" % (mutation, st)])
-                        snaps[into] = (p.value, e, t)
+                elif name in STATE_CALLS:
+                    st = state_call(self.f, c, name, a, q, i, violations)
                 elif name in ("directional_derivative", "adjoint_derivative"):
                     unk, kn, dv = a
                     u = [self.vr(v) for v in unk]
@@ -321,62 +239,18 @@ class Runner:
                                                          C.byref(b[1]))
                 elif name == "set_time":
                     st = lib.fmi3SetTime(c, a[0])
-                elif name in ("set_continuous_states", "set_continuous_states_nx"):
-                    xs = a if name == "set_continuous_states" else \
-                        ((a or [0.0]) * (m["nx"] + 1))[:m["nx"]]
-                    st = lib.fmi3SetContinuousStates(c, arr(C.c_double, xs), len(xs))
-                elif name in ("get_derivatives", "get_event_indicators", "get_continuous_states",
-                              "get_nominals"):
-                    n = max(m["nx"] + a[0], 0)
-                    out = (C.c_double * max(n, 1))()
-                    f = {"get_derivatives": lib.fmi3GetContinuousStateDerivatives,
-                         "get_event_indicators": lib.fmi3GetEventIndicators,
-                         "get_continuous_states": lib.fmi3GetContinuousStates,
-                         "get_nominals": lib.fmi3GetNominalsOfContinuousStates}[name]
-                    st = f(c, out, n)
-                    finite.append(out[:n])
+                elif name in ME_ARRAY_CALLS or name.startswith("set_continuous_states"):
+                    st = me_array_call(self.me, c, name, a, m["nx"], finite)
                 else:
                     raise ValueError("unknown call " + name)
 
                 statuses.append(st)
-                if st not in ALLOWED_STATUS:
-                    violations.append([i, name, "status %r" % st])
-                if st == OK:
-                    for vals in finite:
-                        if not all(math.isfinite(x) for x in vals):
-                            violations.append([i, name, "non-finite value with fmi3OK: %r"
-                                               % (vals,)])
-                if errored and name not in ALLOWED_IN_ERROR and st != ERROR:
-                    violations.append([i, name, "accepted (status %d) in the Error state" % st])
-                if st == ERROR:
-                    errored = True
+                check(i, name, st, finite, q, ALLOWED_IN_ERROR, violations, 3)
         finally:
-            for p, _, _ in list(snaps.values()):
-                q = C.c_void_p(p)
-                lib.fmi3FreeFMUState(c, C.byref(q))
+            free_states(self.f, c, q)
             lib.fmi3FreeInstance(c)
         return violations, statuses
 
 
-def main():
-    batch_path, result_path = sys.argv[1], sys.argv[2]
-    with open(batch_path) as f:
-        batch = json.load(f)
-    lib = load(batch["so"])
-    runner = Runner(lib, batch["guid"], batch["model"])
-    results = []
-    with open(result_path + ".progress", "w") as prog:
-        for k, seq in enumerate(batch["sequences"]):
-            prog.write("%d\n" % k)
-            prog.flush()
-            del _messages[:]
-            violations, statuses = runner.run(seq)
-            results.append({"violations": violations, "n_calls": len(statuses),
-                            "statuses": statuses,
-                            "messages": list(_messages) if violations else []})
-    with open(result_path, "w") as f:
-        json.dump(results, f)
-
-
 if __name__ == "__main__":
-    main()
+    main(sys.argv, load, Runner, _messages)

@@ -55,6 +55,27 @@ cats = st.lists(st.sampled_from(["logEvents", "logStatusWarning", "logStatusErro
                                  "bogus", ""]), max_size=3)
 status_kind = st.integers(-1, 6)
 
+#: FMU-state calls with random slots, buffer sizes and corruptions (FMI 2 and 3 alike)
+STATE_WILD = [
+    st.tuples(st.just("get_fmustate"), st.tuples(slot)),
+    st.tuples(st.just("set_fmustate"), st.tuples(slot)),
+    st.tuples(st.just("free_fmustate"), st.tuples(slot)),
+    st.tuples(st.just("serialized_size"), st.tuples(slot)),
+    st.tuples(st.just("serialize"), st.tuples(slot, st.sampled_from([0, 0, 0, -1, -8, 5]))),
+    st.tuples(st.just("deserialize"),
+              st.tuples(slot, st.sampled_from(["none", "none", "flip", "truncate", "extend"]),
+                        st.integers(0, 4000), slot)),
+]
+#: Model Exchange calls both versions share (states, time, the array getters)
+ME_ARRAYS = [
+    st.tuples(st.just("completed_integrator_step"), st.tuples(st.integers(0, 1))),
+    st.tuples(st.just("set_time"), st.tuples(st.one_of(st.floats(0, 10), real))),
+    st.tuples(st.just("set_continuous_states"), st.lists(real, max_size=8)),
+    st.tuples(st.sampled_from(["get_derivatives", "get_event_indicators",
+                               "get_continuous_states", "get_nominals"]),
+              st.tuples(st.sampled_from([0, 0, 0, -1, 1, 3]))),
+]
+
 COMMON = [
     st.tuples(st.just("setup_experiment"),
               st.tuples(st.integers(0, 1), real, real, st.integers(0, 1), real)),
@@ -71,14 +92,8 @@ COMMON = [
               vr_list),
     st.tuples(st.sampled_from(["set_integer", "set_boolean"]),
               st.lists(st.tuples(vr, st.integers(-2**31, 2**31 - 1)), max_size=3)),
-    st.tuples(st.just("get_fmustate"), st.tuples(slot)),
-    st.tuples(st.just("set_fmustate"), st.tuples(slot)),
-    st.tuples(st.just("free_fmustate"), st.tuples(slot)),
-    st.tuples(st.just("serialized_size"), st.tuples(slot)),
-    st.tuples(st.just("serialize"), st.tuples(slot, st.sampled_from([0, 0, 0, -1, -8, 5]))),
-    st.tuples(st.just("deserialize"),
-              st.tuples(slot, st.sampled_from(["none", "none", "flip", "truncate", "extend"]),
-                        st.integers(0, 4000), slot)),
+]
+COMMON += STATE_WILD + [
     st.tuples(st.just("directional_derivative"),
               st.tuples(vr_list, vr_list, st.lists(real, min_size=1, max_size=3))),
 ]
@@ -100,13 +115,7 @@ ME_ONLY = [
     st.tuples(st.just("new_discrete_states"), st.just([])),
     st.tuples(st.just("enter_ct_mode"), st.just([])),
     st.tuples(st.just("enter_ct_mode"), st.just([])),
-    st.tuples(st.just("completed_integrator_step"), st.tuples(st.integers(0, 1))),
-    st.tuples(st.just("set_time"), st.tuples(st.one_of(st.floats(0, 10), real))),
-    st.tuples(st.just("set_continuous_states"), st.lists(real, max_size=8)),
-    st.tuples(st.sampled_from(["get_derivatives", "get_event_indicators",
-                               "get_continuous_states", "get_nominals"]),
-              st.tuples(st.sampled_from([0, 0, 0, -1, 1, 3]))),
-]
+] + ME_ARRAYS
 
 good_vr = lambda kinds: st.tuples(st.sampled_from(kinds), st.integers(0, 20))
 small = st.floats(-0.05, 0.05)
@@ -126,9 +135,10 @@ SANE_COMMON = [
                         st.lists(good_vr("is"), min_size=1, max_size=4),
                         st.lists(st.floats(-10, 10), min_size=1, max_size=3))),
 ]
-SANE_COMMON += [st.tuples(st.just("roundtrip"),
-                          st.tuples(st.sampled_from(["none", "none", "flip", "truncate",
-                                                     "extend"]), st.integers(0, 4000)))] * 2
+ROUNDTRIP = st.tuples(st.just("roundtrip"),
+                      st.tuples(st.sampled_from(["none", "none", "flip", "truncate", "extend"]),
+                                st.integers(0, 4000)))
+SANE_COMMON += [ROUNDTRIP] * 2
 SANE_CS = [
     st.tuples(st.just("do_step"), st.tuples(st.none(), st.floats(1e-3, 0.05), st.just(1))),
     st.tuples(st.just("set_input_derivatives"),
@@ -147,28 +157,41 @@ SANE_ME = [
 INIT = [["setup_experiment", [1, 1e-8, 0.0, 0, 0.0]], ["enter_init", []], ["exit_init", []]]
 
 
-@st.composite
-def sequence(draw, kind):
-    wild = st.one_of(*(COMMON + (CS_ONLY if kind == 1 else ME_ONLY)))
-    sane = st.one_of(*(SANE_COMMON + (SANE_CS if kind == 1 else SANE_ME)))
-    mix = draw(st.sampled_from([(1, 0), (3, 1), (1, 1), (1, 3), (0, 1)]))   # wild : sane
-    calls = [wild] * mix[0] + [sane] * mix[1]
-    head = draw(st.sampled_from(["none", "init", "init", "init_ct"]))
-    pre = [] if head == "none" else [list(c) for c in INIT]
-    if head == "init_ct" and kind == 0:
-        pre += [["new_discrete_states", []], ["enter_ct_mode", []]]
-    body = draw(st.lists(st.one_of(*calls), min_size=3, max_size=40))
-    return {"kind": kind, "guid_ok": draw(st.sampled_from([True] * 30 + [False])),
-            "logging": draw(st.integers(0, 1)),
-            "calls": pre + [[n, json.loads(json.dumps(a))] for n, a in body]}
+def make_sequence(common, cs_only, me_only, sane_common, sane_cs, sane_me, init, ct_prefix,
+                  extra=None):
+    """A strategy for one sequence of `kind` (1 CS, 0 ME) from the call vocabularies:
+    wild and sane calls mixed in random proportions, after an optional initialisation
+    prefix (and, for ME, the calls into continuous-time mode)."""
+    @st.composite
+    def sequence(draw, kind):
+        wild = st.one_of(*(common + (cs_only if kind == 1 else me_only)))
+        sane = st.one_of(*(sane_common + (sane_cs if kind == 1 else sane_me)))
+        mix = draw(st.sampled_from([(1, 0), (3, 1), (1, 1), (1, 3), (0, 1)]))  # wild : sane
+        calls = [wild] * mix[0] + [sane] * mix[1]
+        head = draw(st.sampled_from(["none", "init", "init", "init_ct"]))
+        pre = [] if head == "none" else [list(c) for c in init]
+        if head == "init_ct" and kind == 0:
+            pre += [list(c) for c in ct_prefix]
+        body = draw(st.lists(st.one_of(*calls), min_size=3, max_size=40))
+        seq = {"kind": kind, "guid_ok": draw(st.sampled_from([True] * 30 + [False])),
+               "logging": draw(st.integers(0, 1)),
+               "calls": pre + [[n, json.loads(json.dumps(a))] for n, a in body]}
+        if extra is not None:
+            seq.update(extra(draw, kind))
+        return seq
+    return sequence
 
 
-def generate(kind, n):
+sequence = make_sequence(COMMON, CS_ONLY, ME_ONLY, SANE_COMMON, SANE_CS, SANE_ME, INIT,
+                         [["new_discrete_states", []], ["enter_ct_mode", []]])
+
+
+def generate(kind, n, seq_strategy=None):
     out = []
 
     @settings(max_examples=n, derandomize=True, deadline=None, database=None,
               suppress_health_check=list(HealthCheck))
-    @given(sequence(kind))
+    @given((seq_strategy or sequence)(kind))
     def collect(seq):
         out.append(seq)
 
@@ -178,7 +201,10 @@ def generate(kind, n):
 
 # ---- execution -------------------------------------------------------------------------
 
-def run_batch(info, seqs, work, tag):
+def run_batch(info, seqs, work, tag, worker=WORKER, hist_out=None):
+    """Run one batch in a worker subprocess: (problems, sequences executed); the
+    statuses by call go into hist_out (default STATUS_HIST)."""
+    hist_out = STATUS_HIST if hist_out is None else hist_out
     batch = os.path.join(work, "%s-%s.json" % (info["name"], tag))
     result = batch + ".result"
     with open(batch, "w") as f:
@@ -186,7 +212,7 @@ def run_batch(info, seqs, work, tag):
                    "sequences": seqs}, f)
     problems = []
     try:
-        p = subprocess.run([sys.executable, WORKER, batch, result], capture_output=True,
+        p = subprocess.run([sys.executable, worker, batch, result], capture_output=True,
                            timeout=TIMEOUT, text=True)
         rc, err = p.returncode, p.stderr[-2000:]
     except subprocess.TimeoutExpired:
@@ -207,7 +233,7 @@ def run_batch(info, seqs, work, tag):
     for k, r in enumerate(results):
         for (name, _), status in zip(expand(seqs[k]["calls"]), r["statuses"]):
             hist[name, status] = hist.get((name, status), 0) + 1
-    STATUS_HIST.update({(info["name"], tag) + key: v for key, v in hist.items()})
+    hist_out.update({(info["name"], tag) + key: v for key, v in hist.items()})
     for k, r in enumerate(results):
         if r["violations"]:
             problems.append("%s %s seq %d: %s\n  calls: %s\n  messages: %s" % (
