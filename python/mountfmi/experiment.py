@@ -498,6 +498,14 @@ class _DirectSession:
         self._u.append(np.array([s]))
         self._y.append(np.array([r._y[0]]))
 
+    def _store(self, n, u, y):
+        """Keep the n new samples (communication points k+1 .. k+n) and move on."""
+        self.r.steps += n
+        self._t.append((self.k + 1 + np.arange(n)) * self.h)
+        self._u.append(u)
+        self._y.append(y)
+        self.k += n
+
     def advance(self, n):
         """Simulate n more communication steps."""
         n = int(n)
@@ -512,12 +520,8 @@ class _DirectSession:
         v1, v2, v3 = _cubic_coefficients(v, h)
         sS, sV = s[3::3], v[3::3]
         if r._kernel is not None:
-            y = self._advance_compiled(n, k0, h, (s1, v1, s2, v2, s3, v3, sS, sV))
-            r.steps += n
-            self.k += n
-            self._t.append((k0 + 1 + np.arange(n)) * h)
-            self._u.append(sS)
-            self._y.append(y)
+            self._store(n, sS, self._advance_compiled(n, k0, h, (s1, v1, s2, v2, s3, v3, sS,
+                                                                 sV)))
             return
         comp = r.inst.component
         uvr, dvr, dord, yvr = r._uvr, r._dvr, r._dord, r._yvr
@@ -536,11 +540,7 @@ class _DirectSession:
             setReal(comp, uvr, 2, val2)
             getReal(comp, yvr, 1, ybuf)
             y[i] = ybuf[0]
-        r.steps += n
-        self.k += n
-        self._t.append((k0 + 1 + np.arange(n)) * h)
-        self._u.append(sS)
-        self._y.append(y)
+        self._store(n, sS, y)
 
     def _advance_compiled(self, n, k0, h, columns):
         """The loop below in mountfmi.cosim.kernel: the same calls with the same values
@@ -638,11 +638,7 @@ class _DirectSession3(_DirectSession):
             setReal(comp, uvr, 2, val2, 2)
             getReal(comp, yvr, 1, ybuf, 1)
             y[i] = ybuf[0]
-        r.steps += n
-        self.k += n
-        self._t.append((k0 + 1 + np.arange(n)) * h)
-        self._u.append(sS)
-        self._y.append(y)
+        self._store(n, sS, y)
 
 
 class _SignalSlot(ex.Excitation):
