@@ -181,3 +181,14 @@ def test_fmi3_units_in_the_compiled_loop_are_bitwise_the_python_loop(kind, extra
     assert np.array_equal(out["python"].t, out["c"].t)
     for name in ("body.s", "mount.f_a"):
         assert np.array_equal(out["python"][name], out["c"][name]), name
+
+
+def test_advance_after_a_failure_starts_a_fresh_run():
+    a = quarter_car("series", "stitched-external", fmu_dir=FMUS, base=_NaNAfter(0.25))
+    with Master(a, step=0.01) as m:
+        with pytest.raises(CosimError):
+            m.advance(1.0)
+        assert m.time is None
+        a.external_inputs[0].signal.t_bad = 1e9        # the signal is fine now
+        r = m.advance(0.5, record=["body.s"])
+        assert r.t[0] == 0.0 and r.t[-1] == 0.5 and np.isfinite(r["body.s"]).all()

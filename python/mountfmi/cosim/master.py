@@ -985,7 +985,7 @@ class Master:
             for k, col in g.rcopy_e:
                 emit("ext", tsel, a(g.r_vals, k), col)
             emit_call(u, "sid", tsel, _cval(u.c), ad(g.r_vr), g.nr, ad(g.r_ord),
-                 ad(g.r_vals))
+                      ad(g.r_vals))
 
         def unit_get(u):
             emit_call(u, "get", 1, _cval(u.c), ad(u.out_vr), u.n_out, ad(u.y))
@@ -994,7 +994,7 @@ class Master:
 
         def rod_only(u):
             emit_call(u, "god", 1, _cval(u.c), ad(u.out_vr), u.n_out, ad(u.rod_order),
-                 ad(u.yd))
+                      ad(u.yd))
 
         def group_like_set(obj):
             if isinstance(obj, _Group):
@@ -1028,7 +1028,7 @@ class Master:
                             emit("poly3", 0, a(it.r_vals, k), a(Y, gi), a(vals, kv),
                                  a(d0s, kd), a(Yd, gi))
                     emit_call(u, "sid", 0, c, ad(it.r_vr), it.nr, ad(it.r_ord),
-                         ad(it.r_vals))
+                              ad(it.r_vals))
             emit_call(u, "dostep", 0, c, 1)
             if u.early is not None and consistent:
                 group_set(u.early)
@@ -1177,11 +1177,15 @@ class Master:
         self._record(plan, self.time, times, rows)
         w0 = _time.perf_counter()
         block = None
-        if self.variable_step:
-            self._run_variable(stop, plan, record_interval, times, rows, stats)
-            self._seg = None
-        else:
-            block = self._run_fixed(stop, plan, record_interval, times, rows, stats)
+        try:
+            if self.variable_step:
+                self._run_variable(stop, plan, record_interval, times, rows, stats)
+                self._seg = None
+            else:
+                block = self._run_fixed(stop, plan, record_interval, times, rows, stats)
+        except BaseException:
+            self._seg = None   # where the FMUs stopped is unknown: advance() starts afresh
+            raise
         stats.wall_time = _time.perf_counter() - w0
         arr = np.array(rows, dtype=float).reshape(len(rows), len(record))
         t_arr = np.array(times)
