@@ -192,3 +192,32 @@ def test_advance_after_a_failure_starts_a_fresh_run():
         a.external_inputs[0].signal.t_bad = 1e9        # the signal is fine now
         r = m.advance(0.5, record=["body.s"])
         assert r.t[0] == 0.0 and r.t[-1] == 0.5 and np.isfinite(r["body.s"]).all()
+
+
+@pytest.mark.skipif(not (FMUS / "fmi3").is_dir(), reason="no fmus/fmi3")
+def test_fmi3_held_inputs_get_step_means_second_order():
+    """FMI 3 CS holds inputs over a step: with extrapolation 1/"max" the master holds
+    them at step means (interpolation mean for sources that stepped before, two-point
+    extrapolation mean for later ones), which makes the 3-FMU coupling second order;
+    extrapolation 0 keeps the classic first-order zero-order hold."""
+    from mountfmi.closedform import transmissibility
+    f = 10.0
+    exact = transmissibility("series", f)
+
+    def error(extrapolation, h):
+        a = quarter_car("series", "stitched", fmu_dir=FMUS / "fmi3", base=Sine(1e-3, f))
+        with Master(a, step=h, extrapolation=extrapolation) as m:
+            r = m.run(3.5, record=["body.s", "base.s"])
+        sel = r.t > 2.5
+        w = 2 * np.pi * f
+        basis = np.column_stack([np.sin(w * r.t[sel]), np.cos(w * r.t[sel]),
+                                 np.ones(int(sel.sum()))])
+        ph = [complex(*np.linalg.lstsq(basis, r[n][sel], rcond=None)[0][:2])
+              for n in ("body.s", "base.s")]
+        return abs(ph[0] / ph[1] / exact - 1)
+
+    e0 = [error(0, h) for h in (2e-3, 1e-3)]
+    e2 = [error("max", h) for h in (2e-3, 1e-3)]
+    assert 1.8 < e0[0] / e0[1] < 2.2          # first order
+    assert e2[0] / e2[1] > 3.5                # second order
+    assert e2[1] < 2e-3 < e0[1]               # measured: 1.4e-3 vs 3.3e-2

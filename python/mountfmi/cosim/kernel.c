@@ -24,7 +24,9 @@ enum {
     OP_POLY3 = 6, OP_DOSTEP = 7, OP_SET = 8, OP_SID = 9, OP_GET = 10, OP_GOD = 11,
     OP_INVH = 12, OP_REC = 13,
     /* FMI 3.0 entry points (different argument lists; FMI 3 has no input derivatives) */
-    OP_DOSTEP3 = 14, OP_SET3 = 15, OP_GET3 = 16, OP_GOD3 = 17
+    OP_DOSTEP3 = 14, OP_SET3 = 15, OP_GET3 = 16, OP_GOD3 = 17,
+    /* step means for FMUs that hold their inputs over a step */
+    OP_MEAN2 = 18, OP_EXTRAP2 = 19
 };
 
 typedef int (*do_step_t)(void *, double, double, int);
@@ -118,6 +120,15 @@ static int run_ops(const uint64_t *ops, long nops, double t, double t1, double h
             st = ((get_od3_t)P(1))(P(2), (const unsigned int *)P(3), (size_t)op[5],
                                    (const int *)P(5), (double *)P(6), (size_t)op[5]);
             break;
+        case OP_MEAN2:    /* (y(t_k+1) + y(t_k)) / 2 */
+            *D(1) = 0.5 * (*D(2) + *D(3));
+            break;
+        case OP_EXTRAP2: {  /* y_k + (y_k - y_k-1) / 2, then y_k-1 = y_k */
+            double y = *D(2);
+            *D(1) = y + 0.5 * (y - *D(3));
+            *D(3) = y;
+            break;
+        }
         case OP_INVH:
             *inv_h = 1.0 / h;
             break;
@@ -174,4 +185,4 @@ int mf_kernel_run(const uint64_t *ops, long nops, const uint64_t *rec_ops, long 
     return 0;
 }
 
-int mf_kernel_version(void) { return 3; }
+int mf_kernel_version(void) { return 4; }

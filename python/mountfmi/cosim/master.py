@@ -67,6 +67,16 @@ Python loop (tests/cosim/test_cosim_kernel.py), which stays the fallback: no C c
 variable steps, or ``kernel="python"``.  FMI 3 units run in it through their raw fmi3
 functions (the calls the adapter's fmi2-style shims make).
 
+FMUs that hold their inputs over a step (FMI 3 CS, or FMI 2 without input derivatives)
+cannot be given the extrapolations above; with extrapolation 1 or "max" the master holds
+their connection inputs at step means instead: (y(t_k) + y(t_k+1)) / 2 for sources that
+stepped before them, y_k + (y_k - y_k-1) / 2 for later ones (two points, not the source's
+output derivative, which an FMU that holds its own inputs reports without their rates).
+The FMI 3 quarter car then couples at second order (measured 5.5e-3 -> 1.4e-3 -> 3.4e-4
+at 10 Hz for h = 2, 1, 0.5 ms, against 6.6e-2 -> 3.3e-2 -> 1.6e-2 with the zero-order
+hold of extrapolation 0).  External signals into such FMUs are still held at the point
+value.
+
 `advance(stop)` continues the run in progress (no reset, no re-initialization): an
 experiment that needs a longer record extends it instead of re-running from t = 0.
 """
@@ -157,7 +167,7 @@ class _Unit:
         self.max_out = self.info.max_output_derivative_order
         self.outputs: list[str] = []  # coupling outputs, Y[y0:y0+n]
         self.need_rod = False
-        self.early = self.late = self.interp = None
+        self.early = self.late = self.interp = self.pre = None
         self.extra_vr = None
         self.extra_names: list[str] = []
 
@@ -270,14 +280,18 @@ class _Interp:
     def __init__(self, unit: _Unit, entries, group: _Group):
         # entries: list of (vr, g, order) with order 0 (latest value), 1, 2, 3
         self.unit, self.group = unit, group
-        self.hold = [(k, g) for k, (vr, g, o) in enumerate(e for e in entries if e[2] == 0)]
-        hold_vr = [vr for vr, g, o in entries if o == 0]
+        # held inputs: the source's new value (o = 0), or (o = -1, an FMU that cannot
+        # interpolate its inputs) the step mean (y(t_k) + y(t_k+1)) / 2
+        held = [(vr, g, o) for vr, g, o in entries if o <= 0]
+        self.hold = [(k, g, group.value_index[vr] if o < 0 else None)
+                     for k, (vr, g, o) in enumerate(held)]
+        hold_vr = [vr for vr, g, o in held]
         self.n_hold = len(hold_vr)
         self.hold_vr = _uint_array(hold_vr)
         self.hold_vals = (ctypes.c_double * max(1, self.n_hold))()
         rid, self.lin, self.poly = [], [], []
         for vr, g, o in entries:
-            if o == 0:
+            if o <= 0:
                 continue
             kv = group.value_index[vr]
             if o == 1:
@@ -297,9 +311,9 @@ class _Interp:
         u = self.unit
         Y = u.master._Y
         if self.n_hold:
-            hv = self.hold_vals
-            for k, g in self.hold:
-                hv[k] = Y[g]
+            hv, vals = self.hold_vals, self.group.vals
+            for k, g, kv in self.hold:
+                hv[k] = Y[g] if kv is None else 0.5 * (Y[g] + vals[kv])
             st = u.f_set(u.c, self.hold_vr, self.n_hold, hv)
             if st > 1:
                 u.fail("fmi2SetReal", t, st)
@@ -343,6 +357,42 @@ def _kernel_entries(u: _Unit):
     if not all(isinstance(e[r][1], ctypes._CFuncPtr) for r in need):
         return None
     return e
+
+
+class _Pre:
+    """Inputs of an FMU that holds them over a step, from sources that step later: set
+    before its doStep to the step mean of the linear extrapolation through the source's
+    last two values, y_k + (y_k - y_k-1) / 2 (the late fixup sets the point values again
+    after the step, for consistent outputs).  Not from the source's output derivatives:
+    an FMU that holds its own inputs reports them without the feedthrough of its input
+    rates.  With the mean of the interpolation for sources that stepped before it
+    (_Interp, o = -1) the coupling of such FMUs is second order, not first."""
+
+    def __init__(self, unit: _Unit, entries):
+        self.unit = unit
+        self.entries = [(k, g) for k, (vr, g) in enumerate(entries)]
+        self.n = len(entries)
+        self.vr = _uint_array([vr for vr, g in entries])
+        self.vals = (ctypes.c_double * max(1, self.n))()
+        self.prev = (ctypes.c_double * max(1, self.n))()   # y_k-1
+        self.calls = 1
+
+    def start(self):
+        """At initialization: no earlier value, the first step holds y_0."""
+        Y = self.unit.master._Y
+        for k, g in self.entries:
+            self.prev[k] = Y[g]
+
+    def apply(self, t: float, h: float):
+        u = self.unit
+        Y, vals, prev = u.master._Y, self.vals, self.prev
+        for k, g in self.entries:
+            y = Y[g]
+            vals[k] = y + 0.5 * (y - prev[k])
+            prev[k] = y
+        st = u.f_set(u.c, self.vr, self.n, vals)
+        if st > 1:
+            u.fail("fmi2SetReal", t, st)
 
 
 def _cval(c) -> int:
@@ -507,7 +557,8 @@ class Master:
         self._inv_h = 1.0 / self.step
         conn_src = {con.dst: con.src for con in a.connections}
         xo = self._xorder
-        per_unit = {u.name: {"early": [], "late": [], "interp": []} for u in self._units}
+        per_unit = {u.name: {"early": [], "late": [], "interp": [], "pre": []}
+                    for u in self._units}
         self._vindex: dict[str, tuple] = {}
         for dst in sorted(set(conn_src) | set(ext_inputs), key=lambda d: (pos[_split(d)[0]], d)):
             comp, var = _split(dst)
@@ -534,8 +585,15 @@ class Master:
             entry = (vr, ("y", g), ders)
             early = pos[scomp] < pos[comp]
             per_unit[comp]["early" if early else "late"].append((dst, entry))
+            # an FMU that holds its inputs over a step (FMI 3, or no input derivatives)
+            # while more than a zero-order hold was asked: give it the step mean
+            held = u.max_in == 0 and xo != 0
+            if held and not early:
+                per_unit[comp]["pre"].append((vr, g))
             if early and self._gs:
-                if xo == 0 or u.max_in == 0:
+                if held:
+                    io = -1   # the mean of the source's linear interpolation
+                elif xo == 0 or u.max_in == 0:
                     io = 0
                 elif xo == 1 or order < 1:
                     io = 1
@@ -561,6 +619,8 @@ class Master:
                     setattr(u, kind, grp)
             if p["interp"]:
                 u.interp = _Interp(u, p["interp"], u.early)
+            if p["pre"]:
+                u.pre = _Pre(u, p["pre"])
         if self.variable_step:
             self._bak = [(buf, (ctypes.c_double * len(buf))()) for buf in
                          (self._Y, self._Yd, self._Ydp, self._V, self._R)]
@@ -571,6 +631,7 @@ class Master:
             calls += 1 + (1 + int(u.need_rod) if u.n_out else 0)
             calls += u.early.calls if u.early else 0
             calls += u.interp.calls if (u.interp and self._gs) else 0
+            calls += u.pre.calls if u.pre else 0
         calls += self._fixup_calls
         self._calls_per_step = calls
         self._fast_tables()
@@ -819,6 +880,9 @@ class Master:
                         g.set(ev0, t0, copy_connections=propagate)
                 u.get(t0)
         ctypes.memmove(self._Ydp, self._Yd, nbytes)
+        for u in self._units:
+            if u.pre is not None:
+                u.pre.start()
 
     @staticmethod
     def _set_values_only(g: _Group, ev, t):
@@ -843,8 +907,9 @@ class Master:
             if eg is not None:
                 early = (eg.vals, eg.copy_y, eg.copy_e, eg.vr, eg.n, eg.nr, eg.r_vals,
                          eg.rcopy_y, eg.rcopy_e, eg.rcopy_dd, eg.r_vr, eg.r_ord)
-            fast.append((u, interp, u.f_do, u.f_set, u.f_get, u.f_sid, u.f_god, u.c, early,
-                         u.out_vr, u.n_out, u.y, u.need_rod, u.rod_order, u.yd))
+            pre = u.pre.apply if u.pre is not None else None
+            fast.append((u, interp, pre, u.f_do, u.f_set, u.f_get, u.f_sid, u.f_god, u.c,
+                         early, u.out_vr, u.n_out, u.y, u.need_rod, u.rod_order, u.yd))
         self._fast = fast
         self._fast_fixup = []
         for kind, obj in self._fixup:
@@ -870,10 +935,12 @@ class Master:
             ctypes.memmove(Ydp, Yd, ctypes.sizeof(Yd))
             self._inv_h = 1.0 / h
         inv_h = self._inv_h
-        for (u, interp, f_do, f_set, f_get, f_sid, f_god, c, early, out_vr, n_out, y,
+        for (u, interp, pre, f_do, f_set, f_get, f_sid, f_god, c, early, out_vr, n_out, y,
              need_rod, rod_order, yd) in self._fast:
             if interp is not None:
                 interp(t, h)
+            if pre is not None:
+                pre(t, h)
             st = f_do(c, t, h, noset)
             if st > 1:
                 u.fail("fmi2DoStep", t, st)
@@ -1013,8 +1080,12 @@ class Master:
             it = u.interp if self._gs else None
             if it is not None:
                 if it.n_hold:
-                    for k, gi in it.hold:
-                        emit("copy", 0, a(it.hold_vals, k), a(Y, gi))
+                    for k, gi, kv in it.hold:
+                        if kv is None:
+                            emit("copy", 0, a(it.hold_vals, k), a(Y, gi))
+                        else:
+                            emit("mean2", 0, a(it.hold_vals, k), a(Y, gi),
+                                 a(it.group.vals, kv))
                     emit_call(u, "set", 0, c, ad(it.hold_vr), it.n_hold, ad(it.hold_vals))
                 if it.nr:
                     vals, d0s = it.group.vals, it.group.r_vals
@@ -1029,6 +1100,10 @@ class Master:
                                  a(d0s, kd), a(Yd, gi))
                     emit_call(u, "sid", 0, c, ad(it.r_vr), it.nr, ad(it.r_ord),
                               ad(it.r_vals))
+            if u.pre is not None:
+                for k, gi in u.pre.entries:
+                    emit("extrap2", 0, a(u.pre.vals, k), a(Y, gi), a(u.pre.prev, k))
+                emit_call(u, "set", 0, c, ad(u.pre.vr), u.pre.n, ad(u.pre.vals))
             emit_call(u, "dostep", 0, c, 1)
             if u.early is not None and consistent:
                 group_set(u.early)
