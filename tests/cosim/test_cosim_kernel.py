@@ -195,26 +195,28 @@ def test_advance_after_a_failure_starts_a_fresh_run():
 
 
 @pytest.mark.skipif(not (FMUS / "fmi3").is_dir(), reason="no fmus/fmi3")
-def test_fmi3_held_inputs_get_step_means_second_order():
+@pytest.mark.parametrize("kind", ["stitched", "stitched-external"])
+def test_fmi3_held_inputs_get_step_means_second_order(kind):
     """FMI 3 CS holds inputs over a step: with extrapolation 1/"max" the master holds
     them at step means (interpolation mean for sources that stepped before, two-point
     extrapolation mean for later ones), which makes the 3-FMU coupling second order;
-    extrapolation 0 keeps the classic first-order zero-order hold."""
+    extrapolation 0 keeps the classic first-order zero-order hold.  External signals
+    (stitched-external) are held at the mean of their cubic Taylor polynomial."""
     from mountfmi.closedform import transmissibility
     f = 10.0
     exact = transmissibility("series", f)
 
     def error(extrapolation, h):
-        a = quarter_car("series", "stitched", fmu_dir=FMUS / "fmi3", base=Sine(1e-3, f))
+        a = quarter_car("series", kind, fmu_dir=FMUS / "fmi3", base=Sine(1e-3, f))
         with Master(a, step=h, extrapolation=extrapolation) as m:
-            r = m.run(3.5, record=["body.s", "base.s"])
+            r = m.run(3.5, record=["body.s"])
         sel = r.t > 2.5
         w = 2 * np.pi * f
         basis = np.column_stack([np.sin(w * r.t[sel]), np.cos(w * r.t[sel]),
                                  np.ones(int(sel.sum()))])
-        ph = [complex(*np.linalg.lstsq(basis, r[n][sel], rcond=None)[0][:2])
-              for n in ("body.s", "base.s")]
-        return abs(ph[0] / ph[1] / exact - 1)
+        # Sine(A, f) = A sin(w t): phasor A; the body's from the fit
+        y = complex(*np.linalg.lstsq(basis, r["body.s"][sel], rcond=None)[0][:2])
+        return abs(y / 1e-3 / exact - 1)
 
     e0 = [error(0, h) for h in (2e-3, 1e-3)]
     e2 = [error("max", h) for h in (2e-3, 1e-3)]

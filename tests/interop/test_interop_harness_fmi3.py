@@ -82,3 +82,15 @@ def test_sweep_cli_fmi3_and_resume_refuses_other_fmi(tmp_path):
     assert r.returncode == 2 and "--fmi" in r.stderr
     r = _cli(*args, "--fmi", "3", "--resume")
     assert r.returncode == 0, r.stderr
+
+
+@pytest.mark.parametrize("assembly", ["stitched", "stitched-external"])
+def test_stitched_fmi3_meets_the_stitched_tolerance(assembly):
+    """FMI 3 CS holds inputs over a step; the master holds them at step means (second-
+    order coupling), so the FMI 3 stitched quarter car meets the tolerance the FMI 2 one
+    is held to (0.5 %, 0.5 deg). Measured on 200 points: 3.9e-3 / 0.29 deg (stitched),
+    3.9e-3 / 0.37 deg (stitched-external); with a zero-order hold it was 3 % / 3.6 deg."""
+    f = np.geomspace(0.1, 100.0, 24)
+    res = E.transmissibility("series", f, method="stepped-sine", assembly=assembly, fmi=3)
+    assert res.info["fmi"] == 3
+    assert res.max_magnitude_error <= 5e-3 and res.max_phase_error_deg <= 0.5

@@ -26,7 +26,7 @@ enum {
     /* FMI 3.0 entry points (different argument lists; FMI 3 has no input derivatives) */
     OP_DOSTEP3 = 14, OP_SET3 = 15, OP_GET3 = 16, OP_GOD3 = 17,
     /* step means for FMUs that hold their inputs over a step */
-    OP_MEAN2 = 18, OP_EXTRAP2 = 19
+    OP_MEAN2 = 18, OP_EXTRAP2 = 19, OP_TMEAN = 20
 };
 
 typedef int (*do_step_t)(void *, double, double, int);
@@ -129,6 +129,11 @@ static int run_ops(const uint64_t *ops, long nops, double t, double t1, double h
             *D(3) = y;
             break;
         }
+        case OP_TMEAN: {  /* mean over [t, t + h] of the cubic Taylor polynomial */
+            const double *d = D(2);
+            *D(1) = d[0] + h * (0.5 * d[1] + h * (d[2] / 6.0 + h * d[3] / 24.0));
+            break;
+        }
         case OP_INVH:
             *inv_h = 1.0 / h;
             break;
@@ -185,4 +190,4 @@ int mf_kernel_run(const uint64_t *ops, long nops, const uint64_t *rec_ops, long 
     return 0;
 }
 
-int mf_kernel_version(void) { return 4; }
+int mf_kernel_version(void) { return 5; }

@@ -25,10 +25,10 @@ __all__ = ["load", "status", "OP", "WIDTH", "CFLAGS", "VERSION", "CALL_NAMES", "
            "address", "run"]
 
 WIDTH = 8
-VERSION = 4
+VERSION = 5
 OP = {"memmove": 0, "copy": 1, "ext": 2, "diff": 3, "lin": 4, "poly2": 5, "poly3": 6,
       "dostep": 7, "set": 8, "sid": 9, "get": 10, "god": 11, "invh": 12, "rec": 13,
-      "dostep3": 14, "set3": 15, "get3": 16, "god3": 17, "mean2": 18, "extrap2": 19}
+      "dostep3": 14, "set3": 15, "get3": 16, "god3": 17, "mean2": 18, "extrap2": 19, "tmean": 20}
 #: -ffp-contract=off: no fused multiply-add, so the loop's arithmetic is the Python one's
 CFLAGS = ["-O2", "-shared", "-fPIC", "-ffp-contract=off", "-fno-fast-math"]
 

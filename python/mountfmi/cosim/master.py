@@ -72,10 +72,11 @@ cannot be given the extrapolations above; with extrapolation 1 or "max" the mast
 their connection inputs at step means instead: (y(t_k) + y(t_k+1)) / 2 for sources that
 stepped before them, y_k + (y_k - y_k-1) / 2 for later ones (two points, not the source's
 output derivative, which an FMU that holds its own inputs reports without their rates).
-The FMI 3 quarter car then couples at second order (measured 5.5e-3 -> 1.4e-3 -> 3.4e-4
-at 10 Hz for h = 2, 1, 0.5 ms, against 6.6e-2 -> 3.3e-2 -> 1.6e-2 with the zero-order
-hold of extrapolation 0).  External signals into such FMUs are still held at the point
-value.
+External signals into such FMUs are held at the mean of their cubic Taylor polynomial
+over the step (derivatives captured at the communication point).  The FMI 3 quarter car
+then couples at second order (measured at 10 Hz for h = 2, 1, 0.5 ms: 5.5e-3, 1.4e-3,
+3.4e-4, stitched and stitched-external alike, against 6.6e-2, 3.3e-2, 1.6e-2 with the
+zero-order hold of extrapolation 0).
 
 `advance(stop)` continues the run in progress (no reset, no re-initialization): an
 experiment that needs a longer record extends it instead of re-running from t = 0.
@@ -360,36 +361,53 @@ def _kernel_entries(u: _Unit):
 
 
 class _Pre:
-    """Inputs of an FMU that holds them over a step, from sources that step later: set
-    before its doStep to the step mean of the linear extrapolation through the source's
-    last two values, y_k + (y_k - y_k-1) / 2 (the late fixup sets the point values again
-    after the step, for consistent outputs).  Not from the source's output derivatives:
-    an FMU that holds its own inputs reports them without the feedthrough of its input
-    rates.  With the mean of the interpolation for sources that stepped before it
-    (_Interp, o = -1) the coupling of such FMUs is second order, not first."""
+    """Inputs of an FMU that holds them over a step, set before its doStep to their step
+    means (the point values are set again after the step, for consistent outputs):
+    * from sources that step later: the mean of the linear extrapolation through the
+      source's last two values, y_k + (y_k - y_k-1) / 2 -- not from the source's output
+      derivative, which an FMU that holds its own inputs reports without their rates;
+    * from external signals: the mean of the cubic Taylor polynomial at t_k,
+      s + h/2 s' + h^2/6 s'' + h^3/24 s^(3) (the derivatives captured at t_k).
+    With the mean of the interpolation for sources that stepped before it (_Interp,
+    o = -1) the coupling of such FMUs is second order, not first."""
 
-    def __init__(self, unit: _Unit, entries):
+    def __init__(self, unit: _Unit, entries, ext_entries=()):
         self.unit = unit
         self.entries = [(k, g) for k, (vr, g) in enumerate(entries)]
-        self.n = len(entries)
-        self.vr = _uint_array([vr for vr, g in entries])
+        nc = len(entries)
+        self.ext = [(nc + k, cols) for k, (vr, cols) in enumerate(ext_entries)]
+        self.n = nc + len(ext_entries)
+        self.vr = _uint_array([vr for vr, g in entries] + [vr for vr, c in ext_entries])
         self.vals = (ctypes.c_double * max(1, self.n))()
-        self.prev = (ctypes.c_double * max(1, self.n))()   # y_k-1
+        self.prev = (ctypes.c_double * max(1, nc))()                     # y_k-1
+        self.ders = (ctypes.c_double * max(1, 4 * len(ext_entries)))()   # s .. s^(3)
         self.calls = 1
 
-    def start(self):
-        """At initialization: no earlier value, the first step holds y_0."""
+    def start(self, ev0):
+        """At initialization: no earlier value (the first step holds y_0), and the
+        external signals' derivatives at the start."""
         Y = self.unit.master._Y
         for k, g in self.entries:
             self.prev[k] = Y[g]
+        self.capture(ev0)
+
+    def capture(self, ev):
+        """At a communication point: the external signals' derivatives for the next step."""
+        d = self.ders
+        for j, (_, cols) in enumerate(self.ext):
+            for r, c in enumerate(cols):
+                d[4 * j + r] = ev[c]
 
     def apply(self, t: float, h: float):
         u = self.unit
-        Y, vals, prev = u.master._Y, self.vals, self.prev
+        Y, vals, prev, d = u.master._Y, self.vals, self.prev, self.ders
         for k, g in self.entries:
             y = Y[g]
             vals[k] = y + 0.5 * (y - prev[k])
             prev[k] = y
+        for j, (k, _) in enumerate(self.ext):
+            i = 4 * j
+            vals[k] = d[i] + h * (0.5 * d[i + 1] + h * (d[i + 2] / 6.0 + h * d[i + 3] / 24.0))
         st = u.f_set(u.c, self.vr, self.n, vals)
         if st > 1:
             u.fail("fmi2SetReal", t, st)
@@ -542,7 +560,9 @@ class Master:
             u = self._by_name[comp]
             so = min(self._sorder, u.max_in)
             ext_inputs[dst] = (i, n0, so)
-            ext_need[i] = max(ext_need.get(i, 0), n0 + so)
+            # an FMU that holds its inputs: the step mean needs the derivatives 1..3
+            mean = 3 if (u.max_in == 0 and self._sorder > 0) else 0
+            ext_need[i] = max(ext_need.get(i, 0), n0 + max(so, mean))
         self._ext_cols: list[tuple[int, int]] = []
         col = {}
         for i in sorted(ext_need):
@@ -557,7 +577,7 @@ class Master:
         self._inv_h = 1.0 / self.step
         conn_src = {con.dst: con.src for con in a.connections}
         xo = self._xorder
-        per_unit = {u.name: {"early": [], "late": [], "interp": [], "pre": []}
+        per_unit = {u.name: {"early": [], "late": [], "interp": [], "pre": [], "pre_ext": []}
                     for u in self._units}
         self._vindex: dict[str, tuple] = {}
         for dst in sorted(set(conn_src) | set(ext_inputs), key=lambda d: (pos[_split(d)[0]], d)):
@@ -569,6 +589,9 @@ class Master:
                 entry = (vr, ("e", col[(i, n0)]), [(r, ("e", col[(i, n0 + r)]))
                                                     for r in range(1, so + 1)])
                 per_unit[comp]["early"].append((dst, entry))
+                if u.max_in == 0 and self._sorder > 0:
+                    per_unit[comp]["pre_ext"].append(
+                        (vr, [col[(i, n0 + r)] for r in range(4)]))
                 continue
             src = conn_src[dst]
             scomp, _ = _split(src)
@@ -619,11 +642,13 @@ class Master:
                     setattr(u, kind, grp)
             if p["interp"]:
                 u.interp = _Interp(u, p["interp"], u.early)
-            if p["pre"]:
-                u.pre = _Pre(u, p["pre"])
+            if p["pre"] or p["pre_ext"]:
+                u.pre = _Pre(u, p["pre"], p["pre_ext"])
         if self.variable_step:
+            held = [b for u in self._units if u.pre is not None
+                    for b in (u.pre.prev, u.pre.ders)]
             self._bak = [(buf, (ctypes.c_double * len(buf))()) for buf in
-                         (self._Y, self._Yd, self._Ydp, self._V, self._R)]
+                         (self._Y, self._Yd, self._Ydp, self._V, self._R, *held)]
         self._build_fixup(conn_src, pos)
         self._build_derivative_fixup()
         calls = len(self._dfix)
@@ -882,7 +907,7 @@ class Master:
         ctypes.memmove(self._Ydp, self._Yd, nbytes)
         for u in self._units:
             if u.pre is not None:
-                u.pre.start()
+                u.pre.start(ev0)
 
     @staticmethod
     def _set_values_only(g: _Group, ev, t):
@@ -911,6 +936,7 @@ class Master:
             fast.append((u, interp, pre, u.f_do, u.f_set, u.f_get, u.f_sid, u.f_god, u.c,
                          early, u.out_vr, u.n_out, u.y, u.need_rod, u.rod_order, u.yd))
         self._fast = fast
+        self._capture = [u.pre for u in self._units if u.pre is not None and u.pre.ext]
         self._fast_fixup = []
         for kind, obj in self._fixup:
             if kind == "get":
@@ -1004,6 +1030,8 @@ class Master:
                     fn(obj, ev1, t1)
                 else:
                     fn(obj, t1)
+        for pre in self._capture:
+            pre.capture(ev1)
 
     # ------------------------------------------------------ compiled program
     def _step_program(self):
@@ -1103,6 +1131,8 @@ class Master:
             if u.pre is not None:
                 for k, gi in u.pre.entries:
                     emit("extrap2", 0, a(u.pre.vals, k), a(Y, gi), a(u.pre.prev, k))
+                for j, (k, _) in enumerate(u.pre.ext):
+                    emit("tmean", 0, a(u.pre.vals, k), a(u.pre.ders, 4 * j))
                 emit_call(u, "set", 0, c, ad(u.pre.vr), u.pre.n, ad(u.pre.vals))
             emit_call(u, "dostep", 0, c, 1)
             if u.early is not None and consistent:
@@ -1123,6 +1153,10 @@ class Master:
                     rid_only(obj)
                 else:
                     rod_only(obj)
+        for pre in self._capture:
+            for j, (_, cols) in enumerate(pre.ext):
+                for r, col in enumerate(cols):
+                    emit("ext", 1, a(pre.ders, 4 * j + r), col)
         arr = np.zeros((len(ops), WIDTH), dtype=np.uint64)
         for i, op in enumerate(ops):
             arr[i, :len(op)] = op
