@@ -1336,7 +1336,9 @@ def transmissibility(mount: str, freq_hz, params: Optional[dict] = None,
     fmi3/ subfolder of fmu_dir (default fmus/fmi3). FMI 3 Co-Simulation holds inputs
     over a step (no input derivatives): the direct driver then makes `substeps` (3)
     held-input FMU steps a communication step, inputs at their exact step means; the
-    master passes no signal or coupling derivatives to FMI 3 FMUs. info["fmi"] says which.
+    master passes no signal or coupling derivatives to FMI 3 FMUs but holds their inputs
+    at step means (second-order coupling; 64 samples a period, h_max 4 ms by default).
+    info["fmi"] says which.
     """
     if method not in METHODS:
         raise ValueError(f"unknown method {method!r}; expected one of {', '.join(METHODS)}")
@@ -1363,8 +1365,8 @@ def transmissibility(mount: str, freq_hz, params: Optional[dict] = None,
     o = dict(_DEFAULTS)
     o.update(options)
     direct = (engine or ("direct" if assembly == "monolithic" else "master")) == "direct"
-    # FMI 3 through the master: no input derivatives, every coupling input is held over
-    # the step (first order), so the small steps of the first-order coupling
+    # FMI 3 through the master: no input derivatives; the inputs are held at step means
+    # (second order, not the third of extrapolation "max"), so smaller steps
     held = fmi == 3 and not direct
     if o["spp"] is None:
         o["spp"] = 10 if direct else (64 if held else 32)
