@@ -923,46 +923,24 @@ class Master:
 
     # -------------------------------------------------------------- stepping
     def _fast_tables(self):
-        """Per-unit tuples for the stepping loop (local unpacking beats attributes)."""
+        """Per-unit tuples for the Python stepping loop (the fallback of the compiled one,
+        which runs the same calls: see _step_program)."""
         fast = []
         for u in self._units:
             interp = u.interp.apply if (self._gs and u.interp is not None) else None
-            eg = u.early
-            early = None
-            if eg is not None:
-                early = (eg.vals, eg.copy_y, eg.copy_e, eg.vr, eg.n, eg.nr, eg.r_vals,
-                         eg.rcopy_y, eg.rcopy_e, eg.rcopy_dd, eg.r_vr, eg.r_ord)
             pre = u.pre.apply if u.pre is not None else None
-            fast.append((u, interp, pre, u.f_do, u.f_set, u.f_get, u.f_sid, u.f_god, u.c,
-                         early, u.out_vr, u.n_out, u.y, u.need_rod, u.rod_order, u.yd))
+            fast.append((u, interp, pre, u.f_do, u.c, u.early))
         self._fast = fast
         self._capture = [u.pre for u in self._units if u.pre is not None and u.pre.ext]
-        self._fast_fixup = []
-        for kind, obj in self._fixup:
-            if kind == "get":
-                self._fast_fixup.append((obj, None, obj))
-            elif isinstance(obj, _Group):
-                self._fast_fixup.append((obj.unit, (
-                    obj.vals, obj.copy_y, obj.copy_e, obj.vr, obj.n, obj.nr, obj.r_vals,
-                    obj.rcopy_y, obj.rcopy_e, obj.rcopy_dd, obj.r_vr, obj.r_ord), obj))
-            else:  # a re-set spanning both groups of a unit
-                for g in (obj.unit.early, obj.unit.late):
-                    if g is not None:
-                        self._fast_fixup.append((g.unit, (
-                            g.vals, g.copy_y, g.copy_e, g.vr, g.n, g.nr, g.r_vals,
-                            g.rcopy_y, g.rcopy_e, g.rcopy_dd, g.r_vr, g.r_ord), g))
 
     def _macro(self, t: float, h: float, ev1, noset: int):
         """One communication step t -> t + h (see the module docstring)."""
         t1 = t + h
-        Y, Yd, Ydp = self._Y, self._Yd, self._Ydp
         consistent = self.consistent_outputs
         if self._use_ydd:
-            ctypes.memmove(Ydp, Yd, ctypes.sizeof(Yd))
+            ctypes.memmove(self._Ydp, self._Yd, ctypes.sizeof(self._Yd))
             self._inv_h = 1.0 / h
-        inv_h = self._inv_h
-        for (u, interp, pre, f_do, f_set, f_get, f_sid, f_god, c, early, out_vr, n_out, y,
-             need_rod, rod_order, yd) in self._fast:
+        for u, interp, pre, f_do, c, early in self._fast:
             if interp is not None:
                 interp(t, h)
             if pre is not None:
@@ -971,59 +949,16 @@ class Master:
             if st > 1:
                 u.fail("fmi2DoStep", t, st)
             if early is not None and consistent:
-                (vals, copy_y, copy_e, vr, n, nr, r_vals, rcopy_y, rcopy_e, rcopy_dd,
-                 r_vr, r_ord) = early
-                for k, g in copy_y:
-                    vals[k] = Y[g]
-                for k, col in copy_e:
-                    vals[k] = ev1[col]
-                st = f_set(c, vr, n, vals)
-                if st > 1:
-                    u.fail("fmi2SetReal", t1, st)
-                if nr:
-                    for k, g in rcopy_y:
-                        r_vals[k] = Yd[g]
-                    for k, g in rcopy_dd:
-                        r_vals[k] = (Yd[g] - Ydp[g]) * inv_h
-                    for k, col in rcopy_e:
-                        r_vals[k] = ev1[col]
-                    st = f_sid(c, r_vr, nr, r_ord, r_vals)
-                    if st > 1:
-                        u.fail("fmi2SetRealInputDerivatives", t1, st)
-            if n_out:
-                st = f_get(c, out_vr, n_out, y)
-                if st > 1:
-                    u.fail("fmi2GetReal", t1, st)
-                if need_rod:
-                    st = f_god(c, out_vr, n_out, rod_order, yd)
-                    if st > 1:
-                        u.fail("fmi2GetRealOutputDerivatives", t1, st)
+                early.set(ev1, t1)
+            u.get(t1)
             if early is not None and not consistent:
-                u.early.set(ev1, t1)
-        for u, late, grp in self._fast_fixup:
-            if late is None:  # re-read outputs (feedthrough of a late input)
+                early.set(ev1, t1)
+        for kind, obj in self._fixup:
+            if kind == "get":   # re-read outputs (feedthrough of a late input)
                 if consistent:
-                    grp.get(t1)
-                continue
-            (vals, copy_y, copy_e, vr, n, nr, r_vals, rcopy_y, rcopy_e, rcopy_dd,
-             r_vr, r_ord) = late
-            for k, g in copy_y:
-                vals[k] = Y[g]
-            for k, col in copy_e:
-                vals[k] = ev1[col]
-            st = u.f_set(u.c, vr, n, vals)
-            if st > 1:
-                u.fail("fmi2SetReal", t1, st)
-            if nr:
-                for k, g in rcopy_y:
-                    r_vals[k] = Yd[g]
-                for k, g in rcopy_dd:
-                    r_vals[k] = (Yd[g] - Ydp[g]) * inv_h
-                for k, col in rcopy_e:
-                    r_vals[k] = ev1[col]
-                st = u.f_sid(u.c, r_vr, nr, r_ord, r_vals)
-                if st > 1:
-                    u.fail("fmi2SetRealInputDerivatives", t1, st)
+                    obj.get(t1)
+            else:               # a _Group, or a re-set spanning both groups of a unit
+                obj.set(ev1, t1)
         if self._dfix and consistent:
             for fn, obj in self._dfix:
                 if fn is _set_rid_only:
