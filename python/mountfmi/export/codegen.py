@@ -11,6 +11,7 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import math
+import re
 import xml.etree.ElementTree as ET
 
 import casadi as ca
@@ -141,6 +142,34 @@ def variable_table(m: ExplicitModel) -> list[VariableEntry]:
     return rows
 
 
+# C's elementary functions -> the runtime's deterministic ones (runtime/mf_math.c): libm's
+# differ between platforms in the last bit, the FMU's results must not.
+DETERMINISTIC_MATH = {"sin": "mf_sin", "cos": "mf_cos", "tan": "mf_tan", "asin": "mf_asin",
+                      "acos": "mf_acos", "atan": "mf_atan", "atan2": "mf_atan2",
+                      "sinh": "mf_sinh", "cosh": "mf_cosh", "tanh": "mf_tanh", "exp": "mf_exp",
+                      "expm1": "mf_expm1", "log": "mf_ln", "log1p": "mf_log1p",
+                      "log10": "mf_log10", "pow": "mf_pow", "cbrt": "mf_cbrt"}
+# exact in IEEE arithmetic (correctly rounded or exact by definition) on every platform
+EXACT_MATH = frozenset({"sqrt", "fabs", "floor", "ceil", "trunc", "round", "fmod", "fmin",
+                        "fmax", "copysign", "ldexp", "frexp"})
+# what else <math.h> offers that CasADi can emit: left to the platform's libm
+PLATFORM_MATH = frozenset({"asinh", "acosh", "atanh", "erf", "erfc", "hypot", "exp2",
+                           "log2", "tgamma", "lgamma", "remainder", "nearbyint", "rint"})
+_CALL = re.compile(r"(?<![A-Za-z0-9_.])([a-z][a-z0-9]*)\s*\(")
+
+
+def platform_math(code: str) -> list[str]:
+    """The libm functions a generated model.c still calls (no deterministic twin)."""
+    return sorted({f for f in _CALL.findall(code) if f in PLATFORM_MATH})
+
+
+def deterministic_math(code: str) -> tuple[str, list[str]]:
+    """CasADi's C with every libm call that has a deterministic twin renamed to it, and
+    the libm functions still called (whose last bits may then differ by platform)."""
+    left = platform_math(code)
+    return _CALL.sub(lambda mo: DETERMINISTIC_MATH.get(mo.group(1), mo.group(1)) + "(", code), left
+
+
 def _model_c(m: ExplicitModel, identifier: str, rows: list[VariableEntry], guid: str,
              time_row: bool = False) -> str:
     """model.c; with time_row (FMI 3) the variable table ends with the independent
@@ -155,6 +184,7 @@ def _model_c(m: ExplicitModel, identifier: str, rows: list[VariableEntry], guid:
     # CasADi declares its functions extern; keep them private to this shared library.
     for f in funcs:
         cas = cas.replace(f"CASADI_SYMBOL_EXPORT int {f.name()}(", f"static int {f.name()}(")
+    cas, _ = deterministic_math(cas)
     f_eval, f_jac, f_check, f_start = funcs
     exp = m.experiment
     out = [
@@ -162,9 +192,17 @@ def _model_c(m: ExplicitModel, identifier: str, rows: list[VariableEntry], guid:
         "#include <math.h>",
         "#include <stddef.h>",
         '#include "mountfmi_model.h"',
+        '#include "mf_math.h"   /* deterministic sin, exp, pow, ...: the same bits everywhere */',
         "",
         "/* ---- CasADi-generated equations ---- */",
+        "#if defined(__GNUC__)  /* CasADi's signatures carry work arrays it may not use */",
+        "#pragma GCC diagnostic push",
+        '#pragma GCC diagnostic ignored "-Wunused-parameter"',
+        "#endif",
         cas,
+        "#if defined(__GNUC__)",
+        "#pragma GCC diagnostic pop",
+        "#endif",
         "/* ---- wrappers: work arrays on the stack, no global mutable state ---- */",
         _wrapper(f_eval, "mf_eval",
                  "const double *p, double t, const double *x, const double *u, "

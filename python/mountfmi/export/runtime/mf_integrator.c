@@ -5,11 +5,13 @@
  * dynamics and an embedded pair gives cheap, reliable error control without a linear
  * solver.  Step-size control follows Hairer/Norsett/Wanner (DOPRI5) with Lund
  * stabilization, Hairer's starting-step estimate, FSAL, and the step size carried over
- * between communication steps.
+ * between communication steps.  The controller's powers are mf_pow (mf_math.c), not
+ * libm's pow, whose last bit differs between platforms and would change the steps taken.
  */
 #include <math.h>
 #include <string.h>
 
+#include "mf_math.h"
 #include "mf_runtime.h"
 
 /* Dormand-Prince 5(4) tableau */
@@ -34,8 +36,9 @@ static const double e1 = 71.0 / 57600, e3 = -71.0 / 16695, e4 = 71.0 / 1920,
 #define BETA 0.04      /* Lund stabilization */
 
 size_t mf_integrator_work_len(const mf_model *m) {
-    /* k1..k7, x at the start of the doStep, new x, stage x, u(t) */
-    return 10u * (size_t)m->nx + (size_t)m->nu;
+    /* k1..k7, x at the start of the doStep, new x, stage x, u(t), and the inputs with
+       their derivatives at the start of the doStep (restored if the step fails) */
+    return 10u * (size_t)m->nx + 5u * (size_t)m->nu;
 }
 
 typedef struct {
@@ -84,7 +87,7 @@ static double initial_step(rk_ctx *c, int nx, double H, double atol, double rtol
     for (i = 0; i < nx; i++) c->yn[i] = f1[i] - f0[i];
     d2 = rms_scaled(c->yn, x, nx, atol, rtol) / h0;
     dm = d1 > d2 ? d1 : d2;
-    h1 = dm <= 1e-15 ? (h0 * 1e-3 > 1e-6 ? h0 * 1e-3 : 1e-6) : pow(0.01 / dm, 1.0 / 5.0);
+    h1 = dm <= 1e-15 ? (h0 * 1e-3 > 1e-6 ? h0 * 1e-3 : 1e-6) : mf_pow(0.01 / dm, 1.0 / 5.0);
     h0 = 100.0 * h0 < h1 ? 100.0 * h0 : h1;
     return h0 < H ? h0 : H;
 }
@@ -114,6 +117,12 @@ static mf_status integrate(mf_instance *inst, const char *fn, double t0, double 
         return mf_error(inst, "%s: model evaluation failed at t=%.17g", fn, t0);
     }
     h = inst->dyn.h_next > 0 ? inst->dyn.h_next : initial_step(&c, nx, H, atol, rtol);
+    {   /* A legal sliver of a communication step (a float-rounding remainder such as
+           1e-16) carries a step estimate of its own size; never start below the minimum,
+           or the next ordinary doStep would be refused. */
+        const double hmin0 = MF_HMIN_REL * (fabs(t0) > 1.0 ? fabs(t0) : 1.0);
+        if (h < hmin0) h = hmin0;
+    }
     if (h > H) h = H;
     carry = h;
 
@@ -199,9 +208,9 @@ static mf_status integrate(mf_instance *inst, const char *fn, double t0, double 
         err = sqrt(err / nx);
         if (!isfinite(err)) err = 1e10;   /* treat like a huge error: shrink */
 
-        fac11 = pow(err, 0.2 - BETA * 0.75);
+        fac11 = mf_pow(err, 0.2 - BETA * 0.75);
         if (err <= 1.0) {
-            double fac = fac11 / pow(facold, BETA) / SAFE;
+            double fac = fac11 / mf_pow(facold, BETA) / SAFE;
             double *tmp;
             if (fac < 1.0 / FAC_MAX) fac = 1.0 / FAC_MAX;
             if (fac > 1.0 / FAC_MIN) fac = 1.0 / FAC_MIN;
@@ -231,10 +240,28 @@ static mf_status integrate(mf_instance *inst, const char *fn, double t0, double 
     return MF_OK;
 }
 
+/* The inputs follow the Taylor polynomial of their derivatives through the step (rhs()
+   above); at the end of the step they are re-expanded at the new time: the value is the
+   one the integrator used at t0 + h (the same expression as rhs(), so bit for bit) and
+   the derivatives are those of the same polynomial there.  Inputs without derivatives
+   are left untouched (u + h * 0 would turn -0.0 into +0.0). */
+static void advance_inputs(mf_instance *inst, double h) {
+    const mf_model *m = inst->model;
+    double *u = inst->u, *d1 = inst->du, *d2 = d1 + m->nu, *d3 = d2 + m->nu;
+    int i;
+    for (i = 0; i < m->nu; i++) {
+        if (d1[i] == 0.0 && d2[i] == 0.0 && d3[i] == 0.0) continue;
+        u[i] = u[i] + h * (d1[i] + h * (d2[i] / 2.0 + h * d3[i] / 6.0));
+        d1[i] = d1[i] + h * (d2[i] + h * d3[i] / 2.0);
+        d2[i] = d2[i] + h * d3[i];
+    }
+}
+
 mf_status mf_do_step(mf_instance *inst, const char *fn, double cp, double h) {
     const mf_model *m = inst->model;
     double t = inst->dyn.time;
     double *x0 = mf_work_integrator(inst) + 7u * (size_t)m->nx;
+    double *u0 = mf_work_integrator(inst) + 10u * (size_t)m->nx + (size_t)m->nu;
     if (!isfinite(h) || !(h > 0))
         return mf_error(inst, "%s: communicationStepSize %g must be positive and finite", fn, h);
     if (!isfinite(cp) || !mf_time_close(cp, t))
@@ -257,13 +284,19 @@ mf_status mf_do_step(mf_instance *inst, const char *fn, double cp, double h) {
     }
     /* The new time is the importer's cp + h, so its own time bookkeeping matches ours. */
     inst->dyn.time = cp + h;
+    /* Outputs at the new time use the inputs the FMU integrated with, i.e. extrapolated
+       to t + h by the input derivatives (FMI 2 fmi2SetRealInputDerivatives), until the
+       importer sets new ones: an importer that steps every FMU and then reads the outputs
+       (plain Jacobi) gets outputs consistent with the states, so its coupling is of the
+       extrapolation's order (second order with first derivatives) instead of first. */
+    if (m->nu > 0) {
+        memcpy(u0, inst->u, 4u * (size_t)m->nu * sizeof(double));
+        advance_inputs(inst, h);
+    }
     mf_invalidate(inst);
-    /* Outputs at the new time use the inputs as set by the importer, not u(t0 + h)
-       extrapolated from the derivatives: in the FMI 2 view an input keeps the value that
-       was set until it is set again, and the importer reads outputs that belong to the
-       inputs it knows.  The derivatives only shape the inputs inside the step. */
     if (mf_update_values(inst, fn) != MF_OK) {
         if (m->nx > 0) memcpy(inst->x, x0, (size_t)m->nx * sizeof(double));
+        if (m->nu > 0) memcpy(inst->u, u0, 4u * (size_t)m->nu * sizeof(double));
         inst->dyn.time = t;
         mf_invalidate(inst);
         return MF_ERROR;

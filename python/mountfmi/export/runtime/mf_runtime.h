@@ -205,7 +205,11 @@ MF_EXPORT int mf_stats(void *instance, double *out3);
 
 /* ---- logging (mf_log.c) -------------------------------------------------------------- */
 
-#if defined(__GNUC__)
+#if defined(__MINGW32__)
+/* MinGW reads format(printf) as the Microsoft printf (no %zu, %lld); the runtime's
+   formatting goes through vsnprintf of the Universal C Runtime, which is C99-conforming. */
+#define MF_PRINTF(a, b) __attribute__((format(gnu_printf, a, b)))
+#elif defined(__GNUC__)
 #define MF_PRINTF(a, b) __attribute__((format(printf, a, b)))
 #else
 #define MF_PRINTF(a, b)

@@ -7,6 +7,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "mf_math.h"
 #include "mf_runtime.h"
 
 const char *mf_kind_name(mf_kind kind) {
@@ -349,7 +350,7 @@ mf_status mf_get_output_derivatives(mf_instance *inst, const char *fn, const uns
     /* dy/dt = Jyx xdot + Jyu udot + dy/dt|explicit.  The Jacobian does not contain the
        explicit time dependence (sources inside the model), so that term is a central
        difference in t alone; it is exactly 0 for models without explicit time. */
-    dt = pow(DBL_EPSILON, 1.0 / 3.0) * (fabs(t) > 1.0 ? fabs(t) : 1.0);
+    dt = mf_cbrt(DBL_EPSILON) * (fabs(t) > 1.0 ? fabs(t) : 1.0);
     if (m->eval(inst->p, t + dt, inst->x, inst->u, NULL, yp, NULL) != 0 ||
         m->eval(inst->p, t - dt, inst->x, inst->u, NULL, ym, NULL) != 0 ||
         !all_finite(yp, m->ny) || !all_finite(ym, m->ny))
