@@ -23,7 +23,7 @@ class _Parser(argparse.ArgumentParser):
 def _add_build(sub):
     p = sub.add_parser("build", help="regenerate FMUs from the Modelica library",
                        description="Regenerate FMUs in fmus/ from modelica/MountFMI "
-                                   "(pymoca -> index reduction -> CasADi C -> gcc -> .fmu). "
+                                   "(pymoca -> index reduction -> CasADi C -> zig cc for every platform -> .fmu). "
                                    "Example: python -m mountfmi build SeriesMount --out /tmp/fmus")
     p.add_argument("models", nargs="*", help="model names (default: every class of MountFMI.FMUs)")
     p.add_argument("--list", action="store_true", help="list the exportable models and exit")
@@ -37,6 +37,12 @@ def _add_build(sub):
     p.add_argument("--fmi", default="2", metavar="VERSIONS",
                    help="FMI versions to build: 2 (default, into OUT/), 3 (into OUT/fmi3/), "
                         "'2,3' or 'all' (both, from one front-end pass)")
+    p.add_argument("--platforms", default="all", metavar="NAMES",
+                   help="binaries to build, comma-separated FMI platform folders: linux64, win64, "
+                        "darwin64 (universal x86_64 + arm64), x86_64-linux, aarch64-linux, "
+                        "x86_64-windows, x86_64-darwin, aarch64-darwin, 'host' (this machine) or "
+                        "'all' (default); an FMI 2 name also selects its FMI 3 twin. "
+                        "Example: --platforms host")
     p.set_defaults(func=_cmd_build)
 
 
@@ -53,13 +59,21 @@ def _cmd_build(args) -> int:
         versions = package.parse_fmi_versions(args.fmi)
     except ValueError as exc:
         raise UsageError(f"build: --fmi: {exc}") from None
+    from .export import toolchain
+    try:
+        platforms = toolchain.parse_platforms(args.platforms)
+    except ValueError as exc:
+        raise UsageError(f"build: --platforms: {exc}") from None
     if args.tool == "omc" and versions != (2,):
         raise UsageError("build: --tool omc exports FMI 2 only; drop --fmi or use --fmi 2")
     if args.tool == "omc":
         from .export import omc
         return omc.build_with_omc(library, out, args.models)
     if args.check:
-        problems = package.check_fresh(out, library)
+        try:
+            problems = package.check_fresh(out, library, models=args.models or None)
+        except package.BuildError as exc:
+            raise UsageError(f"build: {exc}") from None
         for p in problems:
             print(p, file=sys.stderr)
         print("FMUs are fresh" if not problems else f"{len(problems)} stale FMU(s)")
@@ -77,7 +91,9 @@ def _cmd_build(args) -> int:
 
     try:
         results = package.build_all(library, out, args.models or None, progress=report,
-                                    fmi_version=versions)
+                                    fmi_version=versions, platforms=platforms)
+    except toolchain.ToolchainError as exc:
+        raise UsageError(f"build: {exc}") from None
     except package.BuildError as exc:
         if "unknown model" in str(exc):
             raise UsageError(f"build: {exc}") from None

@@ -1,9 +1,11 @@
-"""Build FMUs: flatten -> reduce -> generate -> gcc -> deterministic zip, plus the manifest.
+"""Build FMUs: flatten -> reduce -> generate -> zig cc per platform -> deterministic zip,
+plus the manifest.
 
-An FMU's bytes depend only on the `.mo` sources, the exporter and the compiler: entries
-are sorted, timestamps fixed, and the GUID is a content hash (codegen.py).  The manifest
+An FMU's bytes depend only on the `.mo` sources, the exporter and the pinned compiler
+(toolchain.py): entries are sorted, timestamps fixed, binaries stripped and built for
+explicit targets, and the GUID is a content hash (codegen.py).  The manifest
 `fmus/manifest.json` records, per FMU, the hashes it was built from, so CI can tell a
-stale FMU from a fresh one without a Modelica tool.
+stale FMU from a fresh one without a Modelica tool, and rebuilding gives the same bytes.
 """
 from __future__ import annotations
 
@@ -26,7 +28,7 @@ import casadi
 import fmpy
 import pymoca
 
-from . import codegen, frontend, structure
+from . import codegen, frontend, structure, toolchain
 
 __all__ = ["BuildError", "BuildResult", "build_fmu", "build_all", "list_models",
            "library_hash", "exporter_hash", "RUNTIME_DIR", "DEFAULT_LIBRARY",
@@ -38,12 +40,8 @@ REPO_ROOT = Path(__file__).resolve().parents[3]
 DEFAULT_LIBRARY = REPO_ROOT / "modelica" / "MountFMI"
 DEFAULT_OUT = REPO_ROOT / "fmus"
 DEFAULT_PACKAGE = "MountFMI.FMUs"
-PLATFORM = "linux64"
-PLATFORM3 = "x86_64-linux"  # FMI 3 platform tuple
 FMI3_SUBDIR = "fmi3"        # FMI 3 variants live in <out>/fmi3/<Model>.fmu
 MANIFEST_KEY3 = "fmi3_models"
-CFLAGS = ["-shared", "-fPIC", "-O2", "-std=c99", "-fvisibility=hidden", "-Wall",
-          "-Wno-unused-parameter", "-Wno-unused-function", "-Wno-unused-variable"]
 _ZIP_DATE = (1980, 1, 1, 0, 0, 0)
 _HEADERS = ("fmi2Functions.h", "fmi2FunctionTypes.h", "fmi2TypesPlatform.h",
             "fmi3Functions.h", "fmi3FunctionTypes.h", "fmi3PlatformTypes.h")
@@ -63,6 +61,7 @@ class BuildResult:
     states: list[str]
     sources: dict[str, str]  # file name -> text, as put in sources/
     fmi_version: int = 2
+    platforms: tuple[str, ...] = ()  # toolchain target names built into it
 
 
 def _hash_files(paths: list[Path], root: Path) -> str:
@@ -136,12 +135,92 @@ def _generate(explicit: structure.ExplicitModel, identifier: str, runtime: dict[
     if fmi_version == 2:
         c_sources = ["model.c"] + sorted(k for k in runtime if k.endswith(".c"))
         gen = codegen.generate(explicit, identifier, c_sources, tool, runtime_digest)
-        return gen, {"model.c": gen.model_c, **runtime}
+        return gen, {"model.c": gen.model_c, **runtime,
+                     "CMakeLists.txt": cmakelists(identifier, c_sources, 2)}
     # FMI 3: the same runtime without the FMI 2 glue and headers, plus buildDescription.xml
     files3 = {k: v for k, v in runtime.items() if not k.startswith("fmi2")}
     c_sources = ["model.c"] + sorted(k for k in files3 if k.endswith(".c"))
     gen = codegen.generate3(explicit, identifier, c_sources, tool, runtime_digest)
-    return gen, {"model.c": gen.model_c, **files3, "buildDescription.xml": gen.build_description}
+    return gen, {"model.c": gen.model_c, **files3, "buildDescription.xml": gen.build_description,
+                 "CMakeLists.txt": cmakelists(identifier, c_sources, 3)}
+
+
+def cmakelists(identifier: str, c_sources: list[str], fmi_version: int) -> str:
+    """sources/CMakeLists.txt: builds the FMU's binary anywhere with CMake and installs it
+    into the FMU's binaries/<platform>/ folder under the standard's platform name."""
+    define = (f"\ntarget_compile_definitions({identifier} PRIVATE {codegen.FMI3_DEFINE})"
+              if fmi_version == 3 else "")
+    if fmi_version == 3:
+        platform = """if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64|x64)$")
+  set(_arch x86_64)
+elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "^(aarch64|arm64|ARM64)$")
+  set(_arch aarch64)
+else()
+  set(_arch ${CMAKE_SYSTEM_PROCESSOR})
+endif()
+if(CMAKE_OSX_ARCHITECTURES MATCHES ";")
+  message(FATAL_ERROR "FMI 3 has one folder per architecture: build each of "
+                      "${CMAKE_OSX_ARCHITECTURES} separately")
+elseif(CMAKE_OSX_ARCHITECTURES STREQUAL "arm64")
+  set(_arch aarch64)
+elseif(CMAKE_OSX_ARCHITECTURES STREQUAL "x86_64")
+  set(_arch x86_64)
+endif()
+if(WIN32)
+  set(FMI_PLATFORM ${_arch}-windows)
+elseif(APPLE)
+  set(FMI_PLATFORM ${_arch}-darwin)
+else()
+  set(FMI_PLATFORM ${_arch}-linux)
+endif()"""
+    else:
+        platform = """if(CMAKE_SIZEOF_VOID_P EQUAL 8)
+  set(_bits 64)
+else()
+  set(_bits 32)
+endif()
+if(WIN32)
+  set(FMI_PLATFORM win${_bits})
+elseif(APPLE)
+  set(FMI_PLATFORM darwin${_bits})   # CMAKE_OSX_ARCHITECTURES="x86_64;arm64": universal
+else()
+  set(FMI_PLATFORM linux${_bits})    # FMI 2 names only x86 Linux
+endif()"""
+    return f"""# Builds the binary of the FMU {identifier} (FMI {fmi_version}) from this folder and
+# installs it into the FMU's binaries/<platform>/ folder.  From the unzipped FMU:
+#
+#   cmake -S sources -B build -DCMAKE_BUILD_TYPE=Release
+#   cmake --build build --config Release
+#   cmake --install build --config Release --prefix .
+#
+# Generated by the MountFMI exporter; the shipped binaries are built from the same files
+# with the same options by zig cc (C99, hidden symbols, no fused multiply-add).
+cmake_minimum_required(VERSION 3.13)
+project({identifier} LANGUAGES C)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+add_library({identifier} SHARED {" ".join(c_sources)})
+set_target_properties({identifier} PROPERTIES PREFIX "" C_STANDARD 99 C_STANDARD_REQUIRED ON
+                      C_EXTENSIONS OFF C_VISIBILITY_PRESET hidden)
+target_include_directories({identifier} PRIVATE ${{CMAKE_CURRENT_SOURCE_DIR}})
+# CasADi's generated functions stay internal (they are static; this stops dllexport)
+target_compile_definitions({identifier} PRIVATE CASADI_SYMBOL_EXPORT=){define}
+if(MSVC)
+  target_compile_options({identifier} PRIVATE /fp:precise)
+else()
+  # fused multiply-adds (clang's default on ARM) change results in the last bits
+  target_compile_options({identifier} PRIVATE -ffp-contract=off)
+endif()
+if(UNIX AND NOT APPLE)
+  target_link_libraries({identifier} PRIVATE m)
+endif()
+
+{platform}
+install(TARGETS {identifier} LIBRARY DESTINATION binaries/${{FMI_PLATFORM}}
+                RUNTIME DESTINATION binaries/${{FMI_PLATFORM}})
+"""
 
 
 def _runtime_digest(runtime: dict[str, str]) -> str:
@@ -165,11 +244,12 @@ _OBJECT_LOCK = threading.Lock()
 _OBJECT_DIR: Path | None = None
 
 
-def _object(cc: str, flags: list[str], name: str, text: str, src: Path) -> Path:
-    """Compile one runtime source once per process: every FMU links the same runtime
-    objects (gcc on the shared runtime was ~90 % of the build time)."""
+def _object(target: str, flags: list[str], name: str, text: str, src: Path) -> Path:
+    """Compile one runtime source once per process and target: every FMU links the same
+    runtime objects (compiling the shared runtime was ~90 % of the build time)."""
     global _OBJECT_DIR
-    key = hashlib.sha256("\0".join([cc, *flags, name, text]).encode()).hexdigest()
+    key = hashlib.sha256("\0".join([toolchain.ZIGLANG_VERSION, target, *flags, name, text])
+                         .encode()).hexdigest()
     with _OBJECT_LOCK:
         if key in _OBJECT_CACHE and _OBJECT_CACHE[key].is_file():
             return _OBJECT_CACHE[key]
@@ -177,39 +257,45 @@ def _object(cc: str, flags: list[str], name: str, text: str, src: Path) -> Path:
             _OBJECT_DIR = Path(tempfile.mkdtemp(prefix="mountfmi-objects-"))
             atexit.register(shutil.rmtree, _OBJECT_DIR, True)
         obj = _OBJECT_DIR / f"{key[:24]}-{Path(name).stem}.o"
-        _run_cc([cc, *flags, "-c", str(src / name), "-o", str(obj)], name)
+    # compiled outside the lock (threads build other FMUs meanwhile); a race compiles the
+    # same bytes twice, and the rename makes the cached file appear whole
+    tmp = obj.with_suffix(f".{threading.get_ident()}.tmp.o")
+    toolchain.compile_object(target, src / name, tmp, flags, f"{name} ({target})")
+    os.replace(tmp, obj)
+    with _OBJECT_LOCK:
         _OBJECT_CACHE[key] = obj
-        return obj
-
-
-def _run_cc(cmd: list[str], what: str) -> None:
-    proc = subprocess.run(cmd, capture_output=True, text=True)
-    if proc.returncode != 0:
-        raise BuildError(f"{what}: gcc failed:\n{proc.stderr.strip()}")
+    return obj
 
 
 def _compile(files: dict[str, str], identifier: str, workdir: Path, extra_flags=(),
-             fmi_version: int = 2) -> Path:
+             fmi_version: int = 2, targets=tuple(toolchain.TARGETS)) -> dict[str, bytes]:
+    """The FMU's binaries/ entries, one per platform folder (darwin64: universal)."""
     src = workdir / "sources"
     src.mkdir(parents=True, exist_ok=True)
     for name, text in files.items():
         (src / name).write_text(text)
-    out = workdir / f"{identifier}.so"
-    cc = os.environ.get("CC", "gcc")
     version_flags = [f"-D{codegen.FMI3_DEFINE}"] if fmi_version == 3 else []
-    flags = [f for f in CFLAGS if f != "-shared"] + version_flags + list(extra_flags) + [f"-I{src}"]
-    objects = []
-    for name in sorted(n for n in files if n.endswith(".c")):
-        if name == "model.c":  # the model's own code: compiled for this FMU
-            obj = workdir / "model.o"
-            _run_cc([cc, *flags, "-c", str(src / name), "-o", str(obj)], identifier)
-        else:  # the shared runtime: headers are part of the key through -I contents
-            header_text = "".join(files[h] for h in sorted(files) if h.endswith(".h"))
-            obj = _object(cc, flags[:-1], name, files[name] + header_text, src)
-        objects.append(str(obj))
-    _run_cc([cc, *CFLAGS, *version_flags, *extra_flags, "-o", str(out), *objects, "-lm"],
-            identifier)
-    return out
+    flags = version_flags + list(extra_flags)
+    header_text = "".join(files[h] for h in sorted(files) if h.endswith(".h"))
+    built: dict[str, bytes] = {}
+    for target in targets:
+        objects = []
+        for name in sorted(n for n in files if n.endswith(".c")):
+            if name == "model.c":  # the model's own code: compiled for this FMU
+                obj = workdir / target / "model.o"
+                obj.parent.mkdir(parents=True, exist_ok=True)
+                toolchain.compile_object(target, src / name, obj, flags,
+                                         f"{identifier} ({target})")
+            else:  # the shared runtime: the headers are part of the key
+                obj = _object(target, flags, name, files[name] + header_text, src)
+            objects.append(obj)
+        lib = workdir / target / "out" / f"{identifier}{toolchain.TARGETS[target].suffix}"
+        built[target] = toolchain.link_shared(target, objects, lib, identifier).read_bytes()
+    entries = {}
+    for entry, parts in toolchain.binary_entries(identifier, fmi_version, targets).items():
+        entries[entry] = (built[parts[0]] if len(parts) == 1
+                          else toolchain.universal_macho([built[t] for t in parts]))
+    return entries
 
 
 def _zip(path: Path, entries: dict[str, bytes]) -> None:
@@ -229,11 +315,13 @@ def _documentation(explicit: structure.ExplicitModel) -> str:
             f"<h1>{explicit.name}</h1><p>{explicit.description}</p>{info}</body></html>\n")
 
 
-def build_fmu(name: str, tree, out_dir: Path, extra_flags=(), fmi_version: int = 2) -> BuildResult:
+def build_fmu(name: str, tree, out_dir: Path, extra_flags=(), fmi_version: int = 2,
+              platforms=None) -> BuildResult:
     """Build one FMU from Modelica class `name` into out_dir/<Identifier>.fmu (FMI 2) or
-    out_dir/fmi3/<Identifier>.fmu (FMI 3)."""
+    out_dir/fmi3/<Identifier>.fmu (FMI 3), with binaries for `platforms` (default all)."""
     (prep,) = _prepare(name, tree, (fmi_version,))
-    return _finish(prep, _version_dir(out_dir, fmi_version), extra_flags)
+    return _finish(prep, _version_dir(out_dir, fmi_version), extra_flags,
+                   toolchain.parse_platforms(platforms))
 
 
 def _version_dir(out_dir: Path, fmi_version: int) -> Path:
@@ -256,51 +344,74 @@ def _prepare(name: str, tree, versions=(2,)):
     return out
 
 
-def _finish(prepared, out_dir: Path, extra_flags=()) -> BuildResult:
-    """gcc and zip: the part that runs in parallel (it is subprocess-bound)."""
+def _finish(prepared, out_dir: Path, extra_flags=(), targets=tuple(toolchain.TARGETS)) -> BuildResult:
+    """Compile and zip: the part that runs in parallel (it is subprocess-bound)."""
     name, gen, explicit, files, seconds = prepared
     t0 = time.perf_counter()
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    platform = PLATFORM3 if gen.fmi_version == 3 else PLATFORM
+    if gen.fmi_version == 2:   # FMI 2 has no folder for aarch64 Linux
+        targets = tuple(t for t in targets if toolchain.TARGETS[t].fmi2)
+    if not targets:
+        raise BuildError(f"{gen.model_identifier}: none of the chosen platforms has an FMI "
+                         f"{gen.fmi_version} binaries folder")
     with tempfile.TemporaryDirectory(prefix="mountfmi-build-") as tmp:
-        so = _compile(files, gen.model_identifier, Path(tmp), extra_flags, gen.fmi_version)
         entries = {"modelDescription.xml": gen.model_description.encode(),
-                   f"binaries/{platform}/{gen.model_identifier}.so": so.read_bytes(),
                    "documentation/index.html": _documentation(explicit).encode()}
+        entries.update(_compile(files, gen.model_identifier, Path(tmp), extra_flags,
+                                gen.fmi_version, targets))
         entries.update({f"sources/{k}": v.encode() for k, v in files.items()})
         path = out_dir / f"{gen.model_identifier}.fmu"
         _zip(path, entries)
+    left = codegen.platform_math(gen.model_c)
+    if left:
+        print(f"warning: {gen.model_identifier} calls {', '.join(left)} from the platform's C "
+              "library: its results may differ between platforms in the last bits",
+              file=sys.stderr)
     return BuildResult(name, gen.model_identifier, path, gen.guid,
                        seconds + time.perf_counter() - t0,
-                       [v.name for v in explicit.states], files, gen.fmi_version)
+                       [v.name for v in explicit.states], files, gen.fmi_version, targets)
 
 
 def _manifest_entry(res: BuildResult, lib_hash: str, exp_hash: str) -> dict:
-    with zipfile.ZipFile(res.path) as z:
+    return _entry_of(res.path, res.name, res.guid, res.states, lib_hash, exp_hash)
+
+
+def _entry_of(path: Path, name: str, guid: str, states: list[str], lib_hash: str,
+              exp_hash: str) -> dict:
+    with zipfile.ZipFile(path) as z:
         md = z.read("modelDescription.xml")
         model_c = z.read("sources/model.c")
-    return {"class": res.name, "guid": res.guid, "library_sha256": lib_hash,
+        binaries = {n: hashlib.sha256(z.read(n)).hexdigest() for n in sorted(z.namelist())
+                    if n.startswith("binaries/")}
+    return {"class": name, "guid": guid, "library_sha256": lib_hash,
             "exporter_sha256": exp_hash,
             "model_description_sha256": hashlib.sha256(md).hexdigest(),
             "model_c_sha256": hashlib.sha256(model_c).hexdigest(),
-            "states": res.states}
+            "binaries_sha256": binaries,
+            # libm functions without a deterministic twin (results may then differ by
+            # platform in the last bits); empty for every shipped FMU
+            "platform_libm": codegen.platform_math(model_c.decode()),
+            "states": states}
 
 
 def build_all(library: Path = DEFAULT_LIBRARY, out_dir: Path = DEFAULT_OUT,
               names: list[str] | None = None, package: str = DEFAULT_PACKAGE,
               progress=None, jobs: int | None = None, extra_flags=(),
-              fmi_version=2) -> list[BuildResult]:
+              fmi_version=2, platforms=None) -> list[BuildResult]:
     """Build every FMU of `package` (or `names`), and update out_dir/manifest.json.
 
     `fmi_version` is 2 (default: out_dir/<Model>.fmu), 3 (out_dir/fmi3/<Model>.fmu) or
     both ((2, 3), "2,3", "all"); both versions come from one front-end pass and share
     model.c's equations and the runtime.  FMI 3 entries go to the manifest's
-    "fmi3_models" key."""
+    "fmi3_models" key.  `platforms` (default all, see toolchain.parse_platforms) chooses
+    the binaries."""
     try:
         versions = parse_fmi_versions(fmi_version)
+        targets = toolchain.parse_platforms(platforms)
     except ValueError as exc:
         raise BuildError(str(exc)) from None
+    toolchain.zig()   # a missing toolchain is one message before any work
     tree = frontend.load_library(library)
     all_names = list_models(tree, package)
     if names:
@@ -317,7 +428,8 @@ def build_all(library: Path = DEFAULT_LIBRARY, out_dir: Path = DEFAULT_OUT,
     results = []
     jobs = jobs or os.cpu_count() or 1
     with concurrent.futures.ThreadPoolExecutor(max_workers=jobs) as pool:
-        futures = [pool.submit(_finish, prep, _version_dir(out_dir, prep[1].fmi_version), extra_flags)
+        futures = [pool.submit(_finish, prep, _version_dir(out_dir, prep[1].fmi_version),
+                               extra_flags, targets)
                    for n in wanted for prep in _prepare(n, tree, versions)]
         for fut in futures:
             res = fut.result()
@@ -333,7 +445,8 @@ def build_all(library: Path = DEFAULT_LIBRARY, out_dir: Path = DEFAULT_OUT,
             pass
     manifest.setdefault("models", {})
     manifest["generator"] = {"pymoca": pymoca.__version__, "casadi": casadi.__version__,
-                             "python": sys.version.split()[0], "platform": PLATFORM}
+                             "python": sys.version.split()[0],
+                             "ziglang": toolchain.ZIGLANG_VERSION}
     for r in results:
         key = MANIFEST_KEY3 if r.fmi_version == 3 else "models"
         entry = _manifest_entry(r, lib_hash, exp_hash)
@@ -354,13 +467,15 @@ def copy_tree(src: Path, dst: Path) -> None:
 
 
 def check_fresh(fmu_dir: Path = DEFAULT_OUT, library: Path = DEFAULT_LIBRARY,
-                compare_binaries: bool = True) -> list[str]:
+                compare_binaries: bool = True, models: list[str] | None = None) -> list[str]:
     """Problems that make the checked-in FMUs stale, one line per model (empty: fresh).
 
     Regenerates every FMU's sources from `library` and compares them byte for byte with
-    what is inside the checked-in FMU; with `compare_binaries`, also compiles them and
-    checks that the checked-in binary gives the same outputs as the rebuilt one.  The
-    FMI 3 variants in fmu_dir/fmi3/ are covered too when that folder exists.
+    what is inside the checked-in FMU; with `compare_binaries`, also rebuilds every FMU
+    for every platform with the pinned toolchain and compares the files byte for byte
+    (the build is reproducible, so any difference is a stale or foreign binary).  The
+    FMI 3 variants in fmu_dir/fmi3/ are covered too when that folder exists.  `models`
+    limits the check to those classes (FMUs without a class are then not reported).
     """
     fmu_dir = Path(fmu_dir)
     tree = frontend.load_library(library)
@@ -376,7 +491,17 @@ def check_fresh(fmu_dir: Path = DEFAULT_OUT, library: Path = DEFAULT_LIBRARY,
         return f"{FMI3_SUBDIR}/{ident}.fmu" if v == 3 else f"{ident}.fmu"
 
     prepared = []
-    models = list_models(tree)
+    entries_now = {}   # (version, identifier) -> what its manifest entry is made of
+    all_models = list_models(tree)
+    if models:
+        wanted = {m if "." in m else f"{DEFAULT_PACKAGE}.{m}" for m in models}
+        unknown = sorted(wanted - set(all_models))
+        if unknown:
+            raise BuildError(f"unknown model {unknown[0].rsplit('.', 1)[-1]!r}; available: "
+                             + ", ".join(a.rsplit('.', 1)[-1] for a in all_models))
+        models = [m for m in all_models if m in wanted]
+    else:
+        models = all_models
     for name in models:
         ident = name.rsplit(".", 1)[-1]
         paths = {v: _version_dir(fmu_dir, v) / f"{ident}.fmu" for v in versions}
@@ -401,17 +526,23 @@ def check_fresh(fmu_dir: Path = DEFAULT_OUT, library: Path = DEFAULT_LIBRARY,
                 stale[v] = differ
             else:
                 prepared.append((prep, path))
+                entries_now[(v, ident)] = (path, name, gen.guid,
+                                           [x.name for x in prep[2].states])
         if stale:   # one line per model, whichever FMI versions are stale
             parts = [f"{rel(ident, v)} is stale: {', '.join(d)} differ" for v, d in stale.items()]
             problems.append("; ".join(parts) + " from what modelica/ and the exporter generate "
                             f"now -- run {fix_for(ident, list(stale))}")
-    known = {n.rsplit(".", 1)[-1] for n in models}
-    for v in versions:
+    known = {n.rsplit(".", 1)[-1] for n in all_models}
+    for v in versions if models is all_models else ():
         for e in sorted(p.stem for p in _version_dir(fmu_dir, v).glob("*.fmu")):
             if e not in known:
                 problems.append(f"{e}: {rel(e, v)} has no Modelica class in {DEFAULT_PACKAGE}; "
                                 "remove it")
     if compare_binaries and prepared:
+        try:
+            toolchain.zig()
+        except toolchain.ToolchainError as exc:
+            return problems + [f"cannot check the binaries: {exc}"]   # (nor their hashes)
         with tempfile.TemporaryDirectory(prefix="mountfmi-fresh-") as tmp:
             def rebuild(pp):
                 prep, checked_in = pp
@@ -421,41 +552,68 @@ def check_fresh(fmu_dir: Path = DEFAULT_OUT, library: Path = DEFAULT_LIBRARY,
             with concurrent.futures.ThreadPoolExecutor(max_workers=os.cpu_count() or 1) as pool:
                 rebuilt = list(pool.map(rebuild, prepared))
             for res, checked_in in rebuilt:
-                diff = _compare_outputs(checked_in, res.path)
-                if diff:
+                differ = _differing_entries(checked_in, res.path)
+                if differ:
+                    entries_now.pop((res.fmi_version, res.identifier), None)
                     cmd = fix_for(res.identifier, [res.fmi_version])
-                    what = "" if res.fmi_version == 2 else " (FMI 3)"
-                    problems.append(f"{res.identifier}{what}: the checked-in binary gives different "
-                                    f"results from the rebuilt one ({diff}) -- run {cmd}")
+                    problems.append(f"{rel(res.identifier, res.fmi_version)} is stale: "
+                                    f"{', '.join(differ)} differ from a rebuild with the pinned "
+                                    f"toolchain (ziglang {toolchain.ZIGLANG_VERSION}) -- run {cmd}")
+    # last, and only for FMUs found fresh: a stale FMU's entry is stale too, one line is enough
+    problems += _check_manifest(fmu_dir, entries_now, fix_for, known if models is all_models else None)
     return problems
 
 
-def _compare_outputs(a: Path, b: Path) -> str | None:
-    """Simulate both FMUs (CS, default experiment, sine on every input) and compare."""
-    import numpy as np
+# What a manifest entry says about the FMU's content; library_sha256 and exporter_sha256
+# record the state of the whole library and exporter at the FMU's last build (provenance):
+# they change with any edit anywhere, also one that leaves this FMU's bytes as they are.
+_CONTENT_FIELDS = ("class", "guid", "model_description_sha256", "model_c_sha256",
+                   "binaries_sha256", "platform_libm", "states", "path")
 
-    md = fmpy.read_model_description(str(a))
-    inputs = [v.name for v in md.modelVariables if v.causality == "input"]
-    outputs = [v.name for v in md.modelVariables if v.causality == "output"]
-    t = np.linspace(0.0, 2.0, 401)
-    sig = None
-    if inputs:
-        dt = [("time", float)] + [(n, float) for n in inputs]
-        sig = np.zeros(t.size, dtype=dt)
-        sig["time"] = t
-        for i, n in enumerate(inputs):
-            sig[n] = 0.01 * np.sin(2 * np.pi * (1.0 + i) * t)
-    runs = []
-    for p in (a, b):
-        try:
-            runs.append(fmpy.simulate_fmu(str(p), stop_time=2.0, output_interval=0.005,
-                                          input=sig, output=outputs))
-        except Exception as exc:  # e.g. a binary whose GUID is not its modelDescription's
-            return f"{p.name} does not simulate: {str(exc).splitlines()[0]}"
-    for n in outputs:
-        x, y = runs[0][n], runs[1][n]
-        scale = max(np.abs(x).max(), 1e-300)
-        err = np.abs(x - y).max() / scale
-        if not err <= 1e-12:
-            return f"output {n} differs by {err:.3g} relative"
-    return None
+
+def _check_manifest(fmu_dir: Path, entries_now: dict, fix_for, known: set | None) -> list[str]:
+    """The manifest is the catalogue of the FMUs: every checked FMU's entry must describe
+    it as a build does now (class, GUID, hashes of the modelDescription, model.c and every
+    binary), and (whole check: `known`, the library's model identifiers) no entry may name
+    a model the library does not have."""
+    path = fmu_dir / "manifest.json"
+    if not path.is_file():
+        return [f"{path} is missing -- run `python -m mountfmi build --fmi 2,3`"]
+    try:
+        manifest = json.loads(path.read_text())
+    except (OSError, json.JSONDecodeError) as exc:
+        return [f"{path} is unreadable ({exc}) -- run `python -m mountfmi build --fmi 2,3`"]
+    out = []
+    for (v, ident), (fmu, name, guid, states) in sorted(entries_now.items()):
+        key = MANIFEST_KEY3 if v == 3 else "models"
+        want = _entry_of(fmu, name, guid, states, "", "")
+        if v == 3:
+            want["path"] = f"{FMI3_SUBDIR}/{ident}.fmu"
+        have = manifest.get(key, {}).get(ident)
+        fields = (["the whole entry"] if not isinstance(have, dict) else
+                  [k for k in _CONTENT_FIELDS if want.get(k) != have.get(k)])
+        if fields:
+            out.append(f"manifest.json: the entry of {ident}{' (FMI 3)' if v == 3 else ''} is "
+                       f"stale ({', '.join(fields)}) -- run {fix_for(ident, [v])}")
+    if known is not None:
+        for key, v in (("models", 2), (MANIFEST_KEY3, 3)):
+            for ident in sorted(manifest.get(key, {})):
+                if ident not in known:
+                    out.append(f"manifest.json: {ident}{' (FMI 3)' if v == 3 else ''} has an "
+                               f"entry but no Modelica class in {DEFAULT_PACKAGE}; remove it")
+        if manifest.get("generator", {}).get("ziglang") != toolchain.ZIGLANG_VERSION:
+            out.append(f"manifest.json: generator is not ziglang {toolchain.ZIGLANG_VERSION} "
+                       "-- run `python -m mountfmi build --fmi 2,3`")
+    return out
+
+
+def _differing_entries(a: Path, b: Path) -> list[str]:
+    """Entries that differ between two FMUs (missing on either side included); empty
+    when the files are byte-identical."""
+    if a.read_bytes() == b.read_bytes():
+        return []
+    with zipfile.ZipFile(a) as za, zipfile.ZipFile(b) as zb:
+        na, nb = set(za.namelist()), set(zb.namelist())
+        out = sorted(n for n in na ^ nb)
+        out += sorted(n for n in na & nb if za.read(n) != zb.read(n))
+    return out or ["the zip container"]
