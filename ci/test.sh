@@ -1,18 +1,47 @@
 #!/usr/bin/env bash
 # The README's test command: a fresh virtual environment, the project installed from
-# pyproject.toml with its test extras, then the whole suite.  Nothing relies on packages
-# that happen to be installed on the machine.
+# pyproject.toml with its test extras, the Debian tools the platform tests run the
+# cross-compiled FMU binaries with (Wine, qemu-user, the aarch64 C library, llvm-lipo,
+# MinGW gcc), then the whole suite on every core.  Nothing relies on packages that
+# happen to be installed on the machine.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 VENV="${MOUNTFMI_VENV:-.venv-ci}"
 PY="${PYTHON:-python3}"
+APT_PACKAGES="wine64 qemu-user libc6-arm64-cross llvm gcc-mingw-w64-x86-64"
+
 rm -rf "$VENV"
 "$PY" -m venv "$VENV"
 "$VENV/bin/python" -m pip install -q --upgrade pip >/dev/null
-"$VENV/bin/python" -m pip install -q -e ".[test]"
+# The pinned zig first: building its MinGW C runtime (minutes on a fresh cache) then runs
+# on the second core while the rest installs.
+"$VENV/bin/python" -m pip install -q "ziglang==0.17.1"
 mkdir -p ci-output
+"$VENV/bin/python" ci/warm_zig.py > ci-output/warm-zig.log 2>&1 &
+warm=$!
+
+missing=""
+command -v wine >/dev/null || [ -x /usr/lib/wine/wine64 ] || missing="$missing wine64"
+command -v qemu-aarch64 >/dev/null || missing="$missing qemu-user"
+[ -e /usr/aarch64-linux-gnu/lib/ld-linux-aarch64.so.1 ] || missing="$missing libc6-arm64-cross"
+command -v llvm-lipo-14 >/dev/null || command -v llvm-lipo >/dev/null || missing="$missing llvm"
+command -v x86_64-w64-mingw32-gcc >/dev/null || missing="$missing gcc-mingw-w64-x86-64"
+if [ -n "$missing" ]; then
+  if [ "$(id -u)" -eq 0 ] && command -v apt-get >/dev/null; then
+    echo "installing Debian packages:$missing"
+    apt-get update -q >/dev/null
+    DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends $missing >/dev/null
+  else
+    echo "warning: missing Debian packages:$missing (apt-get install $APT_PACKAGES);" \
+         "the platform tests that need them will skip (or fail under CI=true)" >&2
+  fi
+fi
+
+"$VENV/bin/python" -m pip install -q -e ".[test]"
+wait "$warm" || { echo "zig warm-up failed:"; cat ci-output/warm-zig.log; exit 1; }
+
 set +e
-"$VENV/bin/python" -m pytest tests "$@"
+"$VENV/bin/python" -m pytest tests -n "${MOUNTFMI_TEST_JOBS:-auto}" "$@"
 rc=$?
 set -e
 if [ "$rc" -eq 5 ]; then

@@ -42,7 +42,9 @@ JSON), each with its goals and pass/miss:
    compute with two workers), with ``pool_efficiency_2_workers`` = speedup / that; every
    section records the hypervisor's CPU steal fraction (/proc/stat).
 5. ``exporter`` -- `export.package.build_all`: every FMU from the .mo sources into a
-   temporary folder. Goal: < 30 s (``--quick`` builds two models; no goal then).
+   temporary folder, with this machine's binary (``build_s``, goal < 30 s) and with every
+   platform's (``build_all_platforms_s``, what `build` does); ``--quick`` builds two
+   models, no goal then.
 
 ``--quick`` shrinks every section (fewer points, steps, tasks; default repeat 1) so the
 command finishes in well under a minute; its numbers are not comparable with a full run.
@@ -84,7 +86,7 @@ GOALS = (
     ("master", "gs1_python_ratio", "<=", 1.5, "the same with the master's Python loop"),
     ("sweep", "speedup_2_workers", ">=", 1.8, "2 local workers vs. 1"),
     ("sweep", "dask_speedup", ">=", 1.8, "Dask 2 workers vs. 1 local (same goal)"),
-    ("exporter", "build_s", "<", 30.0, "all FMUs from .mo, s"),
+    ("exporter", "build_s", "<", 30.0, "all FMUs from .mo (this machine's binaries), s"),
 )
 
 #: Stated tolerance of the stitched co-simulation (tests/test_experiment.py).
@@ -652,10 +654,14 @@ def bench_exporter(fmu_dir: Path, sizes: dict, repeat: int, log: Callable) -> di
     for k in range(repeat):
         log(f"exporter {k + 1}/{repeat}: build_all ({'all' if names is None else len(names)} models)")
         with tempfile.TemporaryDirectory(prefix="mountfmi-bench-build-") as tmp:
-            t0 = time.perf_counter()
-            results = package.build_all(package.DEFAULT_LIBRARY, Path(tmp), names)
+            t0 = time.perf_counter()   # this machine's binaries only: the exporter itself
+            results = package.build_all(package.DEFAULT_LIBRARY, Path(tmp) / "host", names,
+                                        platforms="host")
             wall = time.perf_counter() - t0
-        runs.append({"build_s": wall, "fmus": len(results),
+            t0 = time.perf_counter()   # what `build` does: every platform's binary
+            package.build_all(package.DEFAULT_LIBRARY, Path(tmp) / "all", names)
+            wall_all = time.perf_counter() - t0
+        runs.append({"build_s": wall, "build_all_platforms_s": wall_all, "fmus": len(results),
                      "sum_of_per_fmu_s": sum(r.seconds for r in results),
                      "slowest_fmu_s": max(r.seconds for r in results)})
     return {"models": "all" if names is None else names, "runs": runs,

@@ -15,5 +15,5 @@ from interop_helpers import MODELS
 def interop_fmus(tmp_path_factory) -> Path:
     """<dir>/<Model>.fmu (FMI 2) and <dir>/fmi3/<Model>.fmu (FMI 3) for MODELS."""
     out = tmp_path_factory.mktemp("interop-fmus")
-    package.build_all(package.DEFAULT_LIBRARY, out, MODELS, fmi_version=(2, 3))
+    package.build_all(package.DEFAULT_LIBRARY, out, MODELS, fmi_version=(2, 3), platforms="host")
     return out

@@ -51,9 +51,9 @@ def test_fmi3_archive_layout_and_shared_model_code(interop_fmus):
         assert "sources/buildDescription.xml" in n3 and "sources/fmi3.c" in n3
         assert not any(n.startswith("sources/fmi2") for n in n3)   # no FMI 2 glue or headers
         assert "binaries/linux64/QuarterCarSeries.so" in n2 and "sources/fmi3.c" in n2
-        # the runtime is the same files, byte for byte
+        # the runtime is the same files, byte for byte (CMakeLists.txt names the version)
         for n in n3 & n2:
-            if n.startswith("sources/") and n != "sources/model.c":
+            if n.startswith("sources/") and n not in ("sources/model.c", "sources/CMakeLists.txt"):
                 assert z3.read(n) == z2.read(n), n
         c3 = z3.read("sources/model.c").decode().splitlines()
         c2 = z2.read("sources/model.c").decode().splitlines()
@@ -311,10 +311,13 @@ def test_check_fresh_covers_fmi3(interop_fmus, tmp_path, monkeypatch):
     shutil.copytree(interop_fmus, fmus)
     # only Body and QuarterCarSeries, and the library parsed once (speed)
     wanted = [f"{package.DEFAULT_PACKAGE}.{m}" for m in ("Body", "QuarterCarSeries")]
+    manifest = json.loads((fmus / "manifest.json").read_text())
     for m in MODELS:
         if m not in ("Body", "QuarterCarSeries"):
             (fmus / f"{m}.fmu").unlink()
             (fmus / "fmi3" / f"{m}.fmu").unlink()
+            del manifest["models"][m], manifest["fmi3_models"][m]
+    (fmus / "manifest.json").write_text(json.dumps(manifest))
     monkeypatch.setattr(package, "list_models", lambda tree, pkg=package.DEFAULT_PACKAGE: wanted)
     tree = package.frontend.load_library(package.DEFAULT_LIBRARY)
     monkeypatch.setattr(package.frontend, "load_library", lambda path: tree)

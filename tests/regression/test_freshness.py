@@ -1,7 +1,8 @@
 """CI's freshness check: the checked-in FMUs are what modelica/ and the exporter make now.
 
-Regenerating the sources is cheap and byte-exact (deterministic exporter); compiling
-them again and comparing outputs catches a binary that does not match its sources.
+Regenerating the sources is cheap and byte-exact (deterministic exporter); the binaries of
+every platform are rebuilt with the pinned zig and compared byte for byte (the build is
+reproducible), which catches a stale cross binary as well as a foreign one.
 """
 import shutil
 import zipfile
@@ -43,8 +44,38 @@ def test_a_tampered_binary_is_caught(tmp_path):
     with zipfile.ZipFile(fmus / "Body.fmu", "w") as z:
         for n, data in entries.items():
             z.writestr(n, data)
-    problems = [p for p in package.check_fresh(fmus) if p.startswith("Body")]
-    assert problems and "checked-in binary gives different results" in problems[0]
+    problems = package.check_fresh(fmus, models=["Body"])
+    assert problems and problems[0].startswith("Body.fmu is stale: binaries/linux64/Body.so differ")
+    assert "python -m mountfmi build Body" in problems[0]
+
+
+def test_a_stale_cross_binary_is_caught_with_the_command_that_refreshes_it(tmp_path):
+    fmus = tmp_path / "fmus"
+    shutil.copytree(package.DEFAULT_OUT, fmus)
+    dll = "binaries/x86_64-windows/SeriesMount.dll"
+    path = fmus / "fmi3" / "SeriesMount.fmu"
+    with zipfile.ZipFile(path) as z:
+        entries = {n: z.read(n) for n in z.namelist()}
+    data = bytearray(entries[dll])
+    data[len(data) // 2] ^= 1    # one bit anywhere in the Windows binary
+    entries[dll] = bytes(data)
+    with zipfile.ZipFile(path, "w") as z:
+        for n, d in entries.items():
+            z.writestr(n, d)
+    problems = package.check_fresh(fmus, models=["SeriesMount"])
+    assert problems == [f"fmi3/SeriesMount.fmu is stale: {dll} differ from a rebuild with the "
+                        f"pinned toolchain (ziglang 0.17.1) -- run `python -m mountfmi build "
+                        f"--fmi 3 SeriesMount`"]
+
+
+def test_a_missing_toolchain_is_one_message_naming_the_pip_package(monkeypatch):
+    from mountfmi.export import toolchain
+    monkeypatch.setattr(toolchain, "_ZIG", None)
+    monkeypatch.setitem(__import__("sys").modules, "ziglang", None)   # import fails
+    with __import__("pytest").raises(toolchain.ToolchainError, match=r"pip install ziglang==0\.17\.1"):
+        toolchain.zig()
+    problems = package.check_fresh(models=["Body"])
+    assert problems[-1].startswith("cannot check the binaries:") and "ziglang==0.17.1" in problems[-1]
 
 
 def test_build_is_deterministic(tmp_path):

@@ -5,9 +5,9 @@ What one communication step from t_k to t_k+1 = t_k + h does
 Invariant at a communication point: every FMU has its inputs set to their values at that
 time (plus input derivatives, see below) and its coupling outputs have been read *after*
 the inputs were set, so outputs with direct feedthrough are consistent.  (The MountFMI
-runtime computes outputs after doStep from the inputs as last set, i.e. from u(t_k); a
-master that read them without setting u(t_k+1) first would carry an O(h) error in every
-feedthrough output whatever the extrapolation order.)
+runtime computes outputs after doStep from its inputs extrapolated to t_k+1 by the input
+derivatives; exact values set before reading make them exact, not extrapolated, and the
+master does not depend on what an FMU does there.)
 
 Components are visited in `Assembly.gauss_seidel_order()` (both algorithms):
 

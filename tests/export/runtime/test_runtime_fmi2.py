@@ -240,23 +240,34 @@ def test_setting_input_value_resets_its_derivatives(oscillator):
     assert np.array_equal(run(True), run(False))
 
 
-def test_derivatives_persist_until_reset(oscillator):
-    """Derivatives set once stay in force for later steps (from each new point)."""
+def test_inputs_follow_their_polynomial_until_set_again(oscillator):
+    """After a doStep with input derivatives the input is the polynomial at the new time
+    (the value the integrator used there), and the outputs and output derivatives are
+    computed from it: a plain Jacobi importer then couples at its extrapolation order.
+    Without a new fmi2SetReal the next step continues the same polynomial."""
     s = slave(oscillator)
     try:
         init_cs(s, 1e-10, None, u0=0.0)
         s.setRealInputDerivatives([U], [1], [0.02])
         s.doStep(0.0, 0.5)
-        y1 = s.getReal([Y])[0]
-        s.doStep(0.5, 0.5)   # u still 0 (as set), slope 0.02 from t = 0.5
-        y2 = s.getReal([Y])[0]
+        y1, v1, u1 = s.getReal([Y, V, U])
+        dv1 = s.getRealOutputDerivatives([V], [1])[0]
+        s.doStep(0.5, 0.5)   # nothing set: u = 0.02 t goes on
+        y2, u2 = s.getReal([Y, U])
+        s.setReal([U], [0.0])     # a new value without derivatives: held from here on
+        s.doStep(1.0, 0.5)
+        y3, u3 = s.getReal([Y, U])
     finally:
         s.freeInstance()
-    # reference: u = 0.02 t on [0, 0.5], u = 0.02 (t - 0.5) on [0.5, 1]
+    assert u1 == 0.5 * 0.02 and u2 == 0.02 * 1.0 and u3 == 0.0
     x_half = oscillator_response([0.5], **ramp_input(0.0, 0.02))[0]
     assert abs(y1 - x_half[0]) < 1e-11
-    x_one = oscillator_response([0.5], x0=x_half[0], v0=x_half[1], **ramp_input(0.0, 0.02))[0]
+    m, k, d = 1.0, 4.0, 0.4    # the test model's defaults (oscillator_response's too)
+    assert abs(dv1 - (u1 - k * y1 - d * v1) / m) < 1e-14   # from u(0.5), not from u = 0
+    x_one = oscillator_response([1.0], **ramp_input(0.0, 0.02))[0]
     assert abs(y2 - x_one[0]) < 1e-11
+    x_held = oscillator_response([0.5], x0=x_one[0], v0=x_one[1])[0]
+    assert abs(y3 - x_held[0]) < 1e-11
 
 
 def test_tunable_parameter_change_during_simulation(oscillator):
@@ -352,7 +363,8 @@ def test_output_derivatives(oscillator, sine_source):
         a.doStep(0.0, 0.4)
         (dy,) = a.getRealOutputDerivatives([3], [1])
         (y,) = a.getReal([3])
-        assert y == pytest.approx(2 * np.sin(3 * 0.4) + 0.25, rel=1e-15)   # u as set
+        # u at the end of the step: its polynomial 0.25 + 0.5 t (what the step integrated)
+        assert y == pytest.approx(2 * np.sin(3 * 0.4) + 0.25 + 0.5 * 0.4, rel=1e-15)
         assert dy == pytest.approx(2 * 3 * np.cos(3 * 0.4) + 0.5, rel=1e-9)
         assert stats(a) == [0, 0, 0]   # nothing to integrate
     finally:
