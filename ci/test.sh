@@ -38,11 +38,13 @@ if [ -n "$missing" ]; then
 fi
 
 "$VENV/bin/python" -m pip install -q -e ".[test]"
-wait "$warm" || { echo "zig warm-up failed:"; cat ci-output/warm-zig.log; exit 1; }
 
+# The warm-up may still run: tests that need a C runtime it is building wait on zig's
+# cache lock, the others go ahead.
 set +e
 "$VENV/bin/python" -m pytest tests -n "${MOUNTFMI_TEST_JOBS:-auto}" "$@"
 rc=$?
+wait "$warm" || { echo "zig warm-up failed (see ci-output/warm-zig.log)"; [ "$rc" -ne 0 ] || rc=1; }
 set -e
 if [ "$rc" -eq 5 ]; then
   echo "pytest collected no tests"

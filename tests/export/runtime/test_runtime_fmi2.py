@@ -525,3 +525,24 @@ def test_debug_logging_categories(oscillator):
         assert "\"y\"" in messages[-1][2] and "StepComplete" in messages[-1][2]
     finally:
         s.freeInstance()
+
+
+@pytest.mark.parametrize("t0, sliver", [(0.0, 1e-300), (0.3, 1.1e-16), (1e4, 1e-13)])
+def test_an_ordinary_step_after_a_legal_sliver_step_succeeds(oscillator, t0, sliver):
+    """A float-rounding remainder of a communication step (far below the integrator's
+    minimum step) is legal; the step estimate it leaves must not make the next ordinary
+    doStep fail with "step size below the minimum"."""
+    s = slave(oscillator)
+    try:
+        s.setupExperiment(tolerance=1e-10, startTime=t0, stopTime=None)
+        s.enterInitializationMode()
+        s.setReal([VR["x0"]], [0.01])
+        s.exitInitializationMode()
+        s.doStep(t0, sliver)
+        s.doStep(t0 + sliver, 0.01)
+        s.doStep(t0 + sliver + 0.01, 0.5)
+        (y,) = s.getReal([Y])
+    finally:
+        s.freeInstance()
+    ref = oscillator_response([0.51 + sliver], x0=0.01)[0]
+    assert abs(y - ref[0]) < 1e-10
