@@ -8,7 +8,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 VENV="${MOUNTFMI_VENV:-.venv-ci}"
 PY="${PYTHON:-python3}"
-APT_PACKAGES="wine64 qemu-user libc6-arm64-cross llvm gcc-mingw-w64-x86-64"
+APT_PACKAGES="wine wine64 qemu-user libc6-arm64-cross llvm gcc-mingw-w64-x86-64"
 
 rm -rf "$VENV"
 "$PY" -m venv "$VENV"
@@ -21,7 +21,7 @@ mkdir -p ci-output
 warm=$!
 
 missing=""
-command -v wine >/dev/null || [ -x /usr/lib/wine/wine64 ] || missing="$missing wine64"
+command -v wine >/dev/null || missing="$missing wine wine64"
 command -v qemu-aarch64 >/dev/null || missing="$missing qemu-user"
 [ -e /usr/aarch64-linux-gnu/lib/ld-linux-aarch64.so.1 ] || missing="$missing libc6-arm64-cross"
 command -v llvm-lipo-14 >/dev/null || command -v llvm-lipo >/dev/null || missing="$missing llvm"

@@ -629,7 +629,7 @@ def host_output(build, argfile):
 def _zig_build(target, build, ext=""):
     zig = _zig()
     if zig is None:
-        pytest.skip("ziglang is not installed (pip install ziglang==0.17.1)")
+        _missing("ziglang is not installed (pip install ziglang==0.17.1)")
     exe = build / f"mathcheck-{target}{ext}"
     _run([zig, "cc", "-target", target, *FLAGS, *STRICT, f"-I{RUNTIME}", CHECK_C, MATH_C,
           "-o", exe, "-lm"])
@@ -643,6 +643,13 @@ def _compare(host, out, what):
     assert not diff, f"{what}: {len(diff)} results differ, first: {diff[:5]}"
 
 
+def _missing(why: str):
+    """CI installs every tool (ci/test.sh): there a missing one is a failure, not a skip."""
+    if os.environ.get("CI"):
+        pytest.fail(why)
+    pytest.skip(why)
+
+
 @pytest.mark.parametrize("target", PLATFORMS)
 def test_bit_identical(build, argfile, host_output, target, tmp_path):
     if target.startswith("x86_64-linux"):
@@ -652,12 +659,12 @@ def test_bit_identical(build, argfile, host_output, target, tmp_path):
     elif target.startswith("aarch64-linux"):
         sysroot = Path("/usr/aarch64-linux-gnu")
         if shutil.which("qemu-aarch64") is None or not sysroot.is_dir():
-            pytest.skip("qemu-aarch64 and /usr/aarch64-linux-gnu are needed "
-                        "(apt-get install qemu-user libc6-arm64-cross)")
+            _missing("qemu-aarch64 and /usr/aarch64-linux-gnu are needed "
+                     "(apt-get install qemu-user libc6-arm64-cross)")
         cmd = ["qemu-aarch64", "-L", str(sysroot)]
     else:
         if shutil.which("wine") is None:
-            pytest.skip("wine is needed (apt-get install wine64)")
+            _missing("wine is needed (apt-get install wine)")
         cmd = ["wine"]
     exe = _zig_build(target, build, ".exe" if "windows" in target else "")
     env = dict(os.environ, WINEPREFIX=str(tmp_path / "wine"), WINEDEBUG="-all")
