@@ -130,6 +130,27 @@ static void normal_cs(void) {
     CHECK(fmi2FreeFMUstate(c, &st) == fmi2OK && st == NULL);
     CHECK(fmi2FreeFMUstate(c, &st) == fmi2OK);                   /* NULL state: ignored */
     free(blob);
+    /* a freed state passed again is refused without touching its memory (AddressSanitizer
+       reports any read of it); states the importer never frees are freed with the
+       instance (LeakSanitizer reports them otherwise) */
+    CHECK(fmi2Reset(c) == fmi2OK);
+    {
+        fmi2FMUstate kept1 = NULL, kept2 = NULL, freed = NULL, stale;
+        size_t n = 0;
+        fmi2Byte *b;
+        CHECK(fmi2GetFMUstate(c, &freed) == fmi2OK);
+        stale = freed;
+        CHECK(fmi2FreeFMUstate(c, &freed) == fmi2OK && freed == NULL);
+        CHECK(fmi2SetFMUstate(c, stale) == fmi2Error);
+        CHECK(fmi2Reset(c) == fmi2OK);
+        CHECK(fmi2GetFMUstate(c, &kept1) == fmi2OK);
+        CHECK(fmi2SerializedFMUstateSize(c, kept1, &n) == fmi2OK);
+        b = (fmi2Byte *)malloc(n);
+        CHECK(fmi2SerializeFMUstate(c, kept1, b, n) == fmi2OK);
+        CHECK(fmi2DeSerializeFMUstate(c, b, n, &kept2) == fmi2OK);
+        free(b);
+        /* kept1 and kept2 are left to fmi2FreeInstance at the end of this test */
+    }
     /* input derivatives path */
     CHECK(fmi2Reset(c) == fmi2OK);
     CHECK(fmi2EnterInitializationMode(c) == fmi2OK);

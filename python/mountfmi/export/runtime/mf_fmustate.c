@@ -31,6 +31,7 @@
 struct mf_snapshot {
     unsigned magic;
     const mf_instance *owner;   /* allocated with the owner's allocator: never mix */
+    mf_snapshot *next;          /* the owner's live snapshots: FreeInstance frees them */
     mf_dyn dyn;
     double data[];
 };
@@ -53,17 +54,20 @@ size_t mf_serialized_size(const mf_instance *inst) {
     return HEADER_BYTES + DYN_BYTES + MF_DATA_LEN(inst->model) * sizeof(double) + 8;
 }
 
+/* A state is valid if it is one of this instance's live snapshots; the pointer is only
+   compared, never dereferenced before it is found, so a freed or foreign one is refused
+   without touching its memory. */
 static mf_snapshot *valid_snapshot(mf_instance *inst, const char *fn, const void *state) {
-    const mf_snapshot *s = (const mf_snapshot *)state;
-    if (!s) {
+    mf_snapshot *s;
+    if (!state) {
         mf_error(inst, "%s: FMUstate is NULL", fn);
         return NULL;
     }
-    if (s->magic != MF_SNAPSHOT_MAGIC || s->owner != inst) {
-        mf_error(inst, "%s: FMUstate was not created by this instance or was already freed", fn);
-        return NULL;
-    }
-    return (mf_snapshot *)state;
+    for (s = inst->snapshots; s; s = s->next)
+        if ((const void *)s == state && s->magic == MF_SNAPSHOT_MAGIC && s->owner == inst)
+            return s;
+    mf_error(inst, "%s: FMUstate was not created by this instance or was already freed", fn);
+    return NULL;
 }
 
 static mf_snapshot *snapshot_alloc(mf_instance *inst, const char *fn) {
@@ -75,7 +79,24 @@ static mf_snapshot *snapshot_alloc(mf_instance *inst, const char *fn) {
     }
     s->magic = MF_SNAPSHOT_MAGIC;
     s->owner = inst;
+    s->next = inst->snapshots;
+    inst->snapshots = s;
     return s;
+}
+
+static void snapshot_release(mf_instance *inst, mf_snapshot *s) {
+    mf_snapshot **p;
+    for (p = &inst->snapshots; *p; p = &(*p)->next)
+        if (*p == s) {
+            *p = s->next;
+            break;
+        }
+    s->magic = 0;
+    inst->dealloc(s);
+}
+
+void mf_snapshot_free_all(mf_instance *inst) {
+    while (inst->snapshots) snapshot_release(inst, inst->snapshots);
 }
 
 mf_status mf_snapshot_get(mf_instance *inst, const char *fn, void **state) {
@@ -104,8 +125,7 @@ mf_status mf_snapshot_free(mf_instance *inst, const char *fn, void **state) {
     if (!state || !*state) return MF_OK;   /* the standard: a NULL state is ignored */
     s = valid_snapshot(inst, fn, *state);
     if (!s) return MF_ERROR;
-    s->magic = 0;
-    inst->dealloc(s);
+    snapshot_release(inst, s);
     *state = NULL;
     return MF_OK;
 }

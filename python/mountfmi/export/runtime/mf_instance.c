@@ -124,6 +124,7 @@ mf_instance *mf_instance_new(const char *fn, const char *instance_name, mf_inter
     }
     memcpy(inst->name, instance_name, nname);
     inst->magic = MF_INSTANCE_MAGIC;
+    inst->snapshots = NULL;
     inst->model = m;
     inst->interface_type = type;
     inst->emit = emit;
@@ -175,6 +176,7 @@ void mf_instance_free(mf_instance *inst) {
     mf_free_fn dealloc;
     if (!mf_instance_ok(inst)) return;
     dealloc = inst->dealloc;
+    mf_snapshot_free_all(inst);   /* the standard: FreeInstance frees everything */
     inst->magic = 0;   /* best effort against a stale pointer; no substitute for the
                           importer not using an instance after FreeInstance */
     dealloc(inst->data);

@@ -173,6 +173,8 @@ typedef struct mf_instance {
     /* scratch (integrator stages, parameter backup, check values) */
     double *work;
     size_t work_len;
+
+    struct mf_snapshot *snapshots;   /* live FMU states (mf_fmustate.c), freed with it */
 } mf_instance;
 
 #define MF_INSTANCE_MAGIC 0x4d46494eu  /* "MFIN" */
@@ -294,6 +296,8 @@ typedef struct mf_snapshot mf_snapshot;
 MF_INTERNAL mf_status mf_snapshot_get(mf_instance *inst, const char *fn, void **state);
 MF_INTERNAL mf_status mf_snapshot_set(mf_instance *inst, const char *fn, const void *state);
 MF_INTERNAL mf_status mf_snapshot_free(mf_instance *inst, const char *fn, void **state);
+/* Frees every snapshot the importer did not free (FreeInstance). */
+MF_INTERNAL void mf_snapshot_free_all(mf_instance *inst);
 MF_INTERNAL size_t mf_serialized_size(const mf_instance *inst);
 MF_INTERNAL mf_status mf_snapshot_size(mf_instance *inst, const char *fn, const void *state,
                                        size_t *size);
