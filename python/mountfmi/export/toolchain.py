@@ -22,7 +22,7 @@ import struct
 import subprocess
 from pathlib import Path
 
-__all__ = ["ZIGLANG_VERSION", "Target", "TARGETS", "FMI2_FOLDERS", "ToolchainError",
+__all__ = ["ZIGLANG_VERSION", "Target", "TARGETS", "FMI2_FOLDERS", "ToolchainError", "CompileError",
            "parse_platforms", "platform_names", "host_target", "zig", "compile_object", "link_shared",
            "universal_macho", "binary_entries", "COMMON_FLAGS"]
 
@@ -160,11 +160,15 @@ def zig() -> Path:
     return exe
 
 
+class CompileError(Exception):
+    """zig cc failed; the message names what was compiled and carries its output (the
+    exporter reports it as a BuildError)."""
+
+
 def _run(cmd: list[str], what: str, cwd: Path | None = None) -> None:
-    from .package import BuildError
     proc = subprocess.run(cmd, capture_output=True, text=True, cwd=cwd)
     if proc.returncode != 0:
-        raise BuildError(f"{what}: zig cc failed:\n{proc.stderr.strip()}")
+        raise CompileError(f"{what}: zig cc failed:\n{proc.stderr.strip()}")
 
 
 def compile_object(target: str, source: Path, obj: Path, flags=(), what: str = "") -> None:
