@@ -21,12 +21,17 @@ class _Parser(argparse.ArgumentParser):
 
 
 def _add_build(sub):
-    p = sub.add_parser("build", help="regenerate FMUs from the Modelica library",
-                       description="Regenerate FMUs in fmus/ from modelica/MountFMI "
-                                   "(pymoca -> index reduction -> CasADi C -> zig cc for every platform -> .fmu). "
+    p = sub.add_parser("build", help="regenerate the FMUs (FMI 2 and 3) and the catalogue from the Modelica library",
+                       description="Regenerate the FMUs in fmus/ (FMI 2) and fmus/fmi3/ (FMI 3) from "
+                                   "modelica/MountFMI (pymoca -> index reduction -> CasADi C -> zig cc for "
+                                   "every platform -> .fmu), and fmus/manifest.json, the catalogue of mounts "
+                                   "read from the classes' __MountFMI(mount=..., role=...) declarations "
+                                   "with the exact transfer function of every linear force element and "
+                                   "quarter car. A bad declaration is a build error naming the class. "
                                    "Example: python -m mountfmi build SeriesMount --out /tmp/fmus")
     p.add_argument("models", nargs="*", help="model names (default: every class of MountFMI.FMUs)")
-    p.add_argument("--list", action="store_true", help="list the exportable models and exit")
+    p.add_argument("--list", action="store_true",
+                   help="list the exportable models with their catalogue declaration (mount, role) and exit")
     p.add_argument("--check", action="store_true",
                    help="do not write: check that the FMUs in --out (and in --out/fmi3/ when "
                         "that folder exists) are fresh (CI's check)")
@@ -34,9 +39,9 @@ def _add_build(sub):
     p.add_argument("--library", default=None, help="Modelica library folder (default: modelica/MountFMI)")
     p.add_argument("--tool", choices=["mountfmi", "omc"], default="mountfmi",
                    help="exporter: the project's own (default) or OpenModelica through OMPython")
-    p.add_argument("--fmi", default="2", metavar="VERSIONS",
-                   help="FMI versions to build: 2 (default, into OUT/), 3 (into OUT/fmi3/), "
-                        "'2,3' or 'all' (both, from one front-end pass)")
+    p.add_argument("--fmi", default=None, metavar="VERSIONS",
+                   help="FMI versions to build: 2 (into OUT/), 3 (into OUT/fmi3/), '2,3' or 'all' "
+                        "(both, from one front-end pass; the default, except with --tool omc: 2)")
     p.add_argument("--platforms", default="all", metavar="NAMES",
                    help="binaries to build, comma-separated FMI platform folders: linux64, win64, "
                         "darwin64 (universal x86_64 + arm64), x86_64-linux, aarch64-linux, "
@@ -56,7 +61,8 @@ def _cmd_build(args) -> int:
     if not (library / "package.mo").is_file():
         raise UsageError(f"build: --library {library} is not a Modelica package folder")
     try:
-        versions = package.parse_fmi_versions(args.fmi)
+        versions = package.parse_fmi_versions(
+            args.fmi if args.fmi is not None else ("2" if args.tool == "omc" else "2,3"))
     except ValueError as exc:
         raise UsageError(f"build: --fmi: {exc}") from None
     from .export import toolchain
@@ -81,8 +87,15 @@ def _cmd_build(args) -> int:
     if args.list:
         from .export import frontend
         tree = frontend.load_library(library)
+        try:
+            cat = package.read_catalogue(tree)
+        except package.BuildError as exc:
+            print(f"build failed: {exc}", file=sys.stderr)
+            return 1
         for n in package.list_models(tree):
-            print(n.rsplit(".", 1)[-1], "  ", n)
+            d = cat.get(n)
+            what = "-" if d is None else (f"{d.mount}/{d.role}" if d.mount else d.role)
+            print(f"{n.rsplit('.', 1)[-1]:28s} {what:28s} {n}")
         return 0
 
     def report(res):
@@ -119,7 +132,8 @@ def _verbs():
     """Verbs living in their own modules register themselves here (run, sweep, bench...)."""
     found = []
     import importlib
-    for mod in ("experiment", "sweep", "bench", "regression", "rig", "design", "crosscheck"):
+    for mod in ("experiment", "sweep", "bench", "regression", "rig", "fit", "design",
+                "crosscheck"):
         try:
             m = importlib.import_module(f"mountfmi.{mod}")
         except ImportError:

@@ -12,7 +12,8 @@ equation
   s = sine.s;
   v = sine.v;
   a = sine.a;
-  annotation(experiment(StartTime=0, StopTime=10, Tolerance=1e-8, Interval=0.001),
+  annotation(__MountFMI(role="baseExcitation"),
+    experiment(StartTime=0, StopTime=10, Tolerance=1e-8, Interval=0.001),
     Documentation(info="<html>
 <p>The road input of the article's transmissibility studies:
 <code>s = offset + amplitude sin(2 pi frequency time + phase)</code>, with <code>v</code> and

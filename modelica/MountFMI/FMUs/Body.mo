@@ -13,7 +13,8 @@ equation
   s = mass.s;
   v = mass.v;
   a = mass.a;
-  annotation(experiment(StartTime=0, StopTime=10, Tolerance=1e-8, Interval=0.001),
+  annotation(__MountFMI(role="body"),
+    experiment(StartTime=0, StopTime=10, Tolerance=1e-8, Interval=0.001),
     Documentation(info="<html>
 <p>The body of the quarter car for co-simulation: <i>M a = f</i>. Connect its outputs
 <code>s</code>, <code>v</code> to the body-flange inputs <code>s_b</code>, <code>v_b</code> of a

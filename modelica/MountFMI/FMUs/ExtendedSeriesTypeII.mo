@@ -19,7 +19,7 @@ equation
   connect(mount.flange_b, body.flange);
   f_a = -mount.flange_a.f;
   f_b = -mount.flange_b.f;
-  annotation(__MountFMI(inputDerivatives(s_a = v_a, s_b = v_b)),
+  annotation(__MountFMI(mount="typeII", role="forceElement", inputDerivatives(s_a = v_a, s_b = v_b)),
     experiment(StartTime=0, StopTime=10, Tolerance=1e-8, Interval=0.001),
     Documentation(info="<html>
 <p>The mount <code>Mounts.ExtendedSeriesTypeII</code> as a force element for co-simulation: the importer

@@ -18,7 +18,7 @@ equation
   v_body = car.body.v;
   a_body = car.body.a;
   f_mount = car.f_body;
-  annotation(__MountFMI(inputDerivatives(s_base = v_base)),
+  annotation(__MountFMI(mount="parallel", role="quarterCar", inputDerivatives(s_base = v_base)),
     experiment(StartTime=0, StopTime=10, Tolerance=1e-8, Interval=0.001),
     Documentation(info="<html>
 <p>The article's quarter car with the mount <code>Mounts.ParallelMount</code> in one FMU: the body

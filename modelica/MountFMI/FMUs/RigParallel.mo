@@ -31,7 +31,8 @@ equation
   s_plate = rig.plate.s;
   v_plate = rig.plate.v;
   a_plate = rig.plate.a;
-  annotation(experiment(StartTime=0, StopTime=10, Tolerance=1e-8, Interval=0.001),
+  annotation(__MountFMI(mount="parallel", role="rig"),
+    experiment(StartTime=0, StopTime=10, Tolerance=1e-8, Interval=0.001),
     Documentation(info="<html>
 <p>The article's impact-hammer test (section 4) with the parallel suspension module
 (Figure 7a, <code>Mounts.SpringsBesidePad</code>) in one FMU, for the virtual test of

@@ -18,7 +18,7 @@ equation
   connect(mount.flange_b, body.flange);
   f_a = -mount.flange_a.f;
   f_b = -mount.flange_b.f;
-  annotation(__MountFMI(inputDerivatives(s_a = v_a, s_b = v_b)),
+  annotation(__MountFMI(mount="series", role="forceElement", inputDerivatives(s_a = v_a, s_b = v_b)),
     experiment(StartTime=0, StopTime=10, Tolerance=1e-8, Interval=0.001),
     Documentation(info="<html>
 <p>The mount <code>Mounts.SeriesMount</code> as a force element for co-simulation: the importer

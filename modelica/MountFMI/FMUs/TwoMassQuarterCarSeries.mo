@@ -24,7 +24,7 @@ equation
   s_wheel = car.wheel.s;
   travel = car.travel;
   f_tyre = car.f_tyre;
-  annotation(__MountFMI(inputDerivatives(s_road = v_road)),
+  annotation(__MountFMI(mount="series", role="twoMassQuarterCar", inputDerivatives(s_road = v_road)),
     experiment(StartTime=0, StopTime=10, Tolerance=1e-8, Interval=0.001),
     Documentation(info="<html>
 <p>The two-mass quarter car (<code>Vehicles.TwoMassQuarterCar</code>) with the mount <code>Mounts.SeriesMount</code>,

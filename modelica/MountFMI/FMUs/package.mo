@@ -33,5 +33,17 @@ the vendor annotation <code>__MountFMI(inputDerivatives(s_a = v_a, s_b = v_b))</
 the exporter: the velocity input is used wherever the derivative of the position input is
 needed. In the series and type II wrappers no derivative is needed and the velocity inputs
 are not used; they are kept so that all wrappers have the same interface.</p>
+<p><b>Catalogue.</b> Every wrapper declares what it is in the same vendor annotation:
+<code>__MountFMI(mount=&quot;series&quot;, role=&quot;forceElement&quot;, inputDerivatives(...))</code>.
+<code>mount</code> is the short name every command takes (<code>parallel</code>,
+<code>series</code>, <code>typeI</code>, <code>typeII</code>, <code>typeIII</code>),
+<code>role</code> one of <code>forceElement</code>, <code>quarterCar</code>,
+<code>twoMassQuarterCar</code>, <code>rig</code> (one class per mount and role) or the
+mount-independent <code>body</code> and <code>baseExcitation</code> (without
+<code>mount</code>). The exporter checks each declaration against the role's interface and
+writes the catalogue into every modelDescription and <code>fmus/manifest.json</code>, with the
+exact dynamic stiffness <i>k(s)</i> of each linear force element and transmissibility
+<i>T(s)</i> of each linear quarter car, derived from the equations. A class without
+<code>mount</code>/<code>role</code> is exported as a plain FMU outside the catalogue.</p>
 </html>"));
 end FMUs;

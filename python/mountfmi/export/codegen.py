@@ -286,8 +286,44 @@ def _units_logs_experiment(root, units: set, exp: dict) -> None:
         "stepSize": _xml_num(exp.get("Interval", 1e-3))})
 
 
+def _catalogue_xml(iface, described: dict | None) -> None:
+    """The catalogue declaration and the derived transfer function, inside the MountFMI
+    Interface element (FMI 2 allows one element per vendor Tool; FMI 3 uses the same
+    layout so that one reader serves both):
+
+        <Catalogue mount="series" role="forceElement" linear="true"/>
+        <TransferFunction of="dynamicStiffness" variable="s" definition="..." parameters="K C">
+          <Numerator><Coefficient power="1" value="C*K"/><Coefficient power="0" value="0"/></Numerator>
+          <Denominator><Coefficient power="1" value="C"/><Coefficient power="0" value="K"/></Denominator>
+        </TransferFunction>
+
+    `mount` is absent for the shared roles (body, baseExcitation), `linear` for roles
+    that carry no transfer function, TransferFunction for those and for nonlinear models.
+    Coefficients are in the highest power of s first; see export/transfer.py."""
+    if not described or not described.get("catalogue"):
+        return
+    cat = described["catalogue"]
+    attrs = {"mount": cat["mount"]} if cat.get("mount") is not None else {}
+    attrs["role"] = cat["role"]
+    if described.get("linear") is not None:
+        attrs["linear"] = "true" if described["linear"] else "false"
+    ET.SubElement(iface, "Catalogue", attrs)
+    tf = described.get("transfer")
+    if not tf:
+        return
+    el = ET.SubElement(iface, "TransferFunction", {
+        "of": tf["of"], "variable": tf["variable"], "definition": tf["definition"],
+        "parameters": " ".join(tf["parameters"])})
+    for tag, key in (("Numerator", "numerator"), ("Denominator", "denominator")):
+        part = ET.SubElement(el, tag)
+        n = len(tf[key])
+        for i, c in enumerate(tf[key]):
+            ET.SubElement(part, "Coefficient", {"power": str(n - 1 - i), "value": c})
+
+
 def _model_description(m: ExplicitModel, identifier: str, rows, sparsity, guid: str,
-                       sources: list[str], generation_tool: str) -> str:
+                       sources: list[str], generation_tool: str,
+                       described: dict | None = None) -> str:
     root = ET.Element("fmiModelDescription", {
         "fmiVersion": "2.0", "modelName": m.name, "guid": guid,
         "description": m.description, "generationTool": generation_tool,
@@ -314,6 +350,7 @@ def _model_description(m: ExplicitModel, identifier: str, rows, sparsity, guid: 
                           {"maxInputDerivativeOrder": str(MAX_INPUT_DERIVATIVE_ORDER)})
     for k in sorted(m.input_derivatives):
         ET.SubElement(iface, "InputDerivative", {"input": k, "derivative": m.input_derivatives[k]})
+    _catalogue_xml(iface, described)
     mv = ET.SubElement(root, "ModelVariables")
     for vr, r in enumerate(rows):
         attrs = {"name": r.name, "valueReference": str(vr)}
@@ -382,7 +419,7 @@ def _model_description(m: ExplicitModel, identifier: str, rows, sparsity, guid: 
 
 
 def _model_description3(m: ExplicitModel, identifier: str, rows, sparsity, token: str,
-                        generation_tool: str) -> str:
+                        generation_tool: str, described: dict | None = None) -> str:
     """FMI 3.0 modelDescription.xml: the same variables and value references as FMI 2
     (vr = position in the variable table) plus the independent variable `time` at
     vr = len(rows); ModelStructure refers to value references."""
@@ -463,6 +500,7 @@ def _model_description3(m: ExplicitModel, identifier: str, rows, sparsity, token
     iface = ET.SubElement(ann, "Interface", {"maxInputDerivativeOrder": "0"})
     for k in sorted(m.input_derivatives):
         ET.SubElement(iface, "InputDerivative", {"input": k, "derivative": m.input_derivatives[k]})
+    _catalogue_xml(iface, described)
     ET.indent(root, "  ")
     return '<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="unicode") + "\n"
 
@@ -495,13 +533,17 @@ def _guid(*parts: str) -> str:
 
 
 def generate(m: ExplicitModel, identifier: str, sources: list[str],
-             generation_tool: str, runtime_digest: str = "") -> GeneratedModel:
-    """Generate model.c and modelDescription.xml; the GUID hashes both (and the runtime)."""
+             generation_tool: str, runtime_digest: str = "",
+             described: dict | None = None) -> GeneratedModel:
+    """Generate model.c and modelDescription.xml; the GUID hashes both (and the runtime).
+    `described`: the catalogue entry ({"catalogue", "linear", "transfer"}, see
+    `_catalogue_xml`), None for a class outside the catalogue."""
     rows = variable_table(m)
     _, sparsity = _functions(m)
     placeholder = "{00000000-0000-0000-0000-000000000000}"
     c0 = _model_c(m, identifier, rows, placeholder)
-    x0 = _model_description(m, identifier, rows, sparsity, placeholder, sources, generation_tool)
+    x0 = _model_description(m, identifier, rows, sparsity, placeholder, sources, generation_tool,
+                            described)
     guid = _guid(c0, x0, runtime_digest)
     return GeneratedModel(
         model_identifier=identifier,
@@ -511,7 +553,7 @@ def generate(m: ExplicitModel, identifier: str, sources: list[str],
 
 
 def generate3(m: ExplicitModel, identifier: str, sources: list[str], generation_tool: str,
-              runtime_digest: str = "") -> GeneratedModel:
+              runtime_digest: str = "", described: dict | None = None) -> GeneratedModel:
     """The FMI 3.0 variant: the same generated equations and variable table as
     `generate` (model.c differs only by the `time` row and the token), an FMI 3
     modelDescription and sources/buildDescription.xml.  The instantiationToken hashes
@@ -520,7 +562,8 @@ def generate3(m: ExplicitModel, identifier: str, sources: list[str], generation_
     _, sparsity = _functions(m)
     placeholder = "{00000000-0000-0000-0000-000000000000}"
     c0 = _model_c(m, identifier, rows, placeholder, time_row=True)
-    x0 = _model_description3(m, identifier, rows, sparsity, placeholder, generation_tool)
+    x0 = _model_description3(m, identifier, rows, sparsity, placeholder, generation_tool,
+                             described)
     bd = build_description(identifier, sources, m.description)
     token = _guid(c0, x0, bd, runtime_digest)
     return GeneratedModel(

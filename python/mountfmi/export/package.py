@@ -6,6 +6,21 @@ An FMU's bytes depend only on the `.mo` sources, the exporter and the pinned com
 explicit targets, and the GUID is a content hash (codegen.py).  The manifest
 `fmus/manifest.json` records, per FMU, the hashes it was built from, so CI can tell a
 stale FMU from a fresh one without a Modelica tool, and rebuilding gives the same bytes.
+
+The manifest is also the catalogue of mounts (catalogue.py: the `__MountFMI(mount=...,
+role=...)` declarations of the library) with, per linear force element and quarter car,
+its exact transfer function (transfer.py):
+
+    "models" / "fmi3_models": {<identifier>: {..., "catalogue": {"mount": "series",
+        "role": "forceElement"} | null, "linear": true | false | null,
+        "transfer": {"of", "variable", "definition", "parameters", "numerator",
+                     "denominator"} | null}}
+    "mounts": {<short name>: {"description": ..., "forceElement": <identifier> | null,
+               "quarterCar": ..., "twoMassQuarterCar": ..., "rig": ...}}
+    "roles": {"body": <identifier> | null, "baseExcitation": <identifier> | null}
+
+`linear` is null for classes outside the catalogue and for roles that carry no transfer
+function (twoMassQuarterCar, rig, body, baseExcitation); `transfer` is null unless linear.
 """
 from __future__ import annotations
 
@@ -28,9 +43,9 @@ import casadi
 import fmpy
 import pymoca
 
-from . import codegen, frontend, structure, toolchain
+from . import catalogue, codegen, frontend, structure, toolchain, transfer
 
-__all__ = ["BuildError", "BuildResult", "build_fmu", "build_all", "list_models",
+__all__ = ["BuildError", "BuildResult", "build_fmu", "build_all", "list_models", "read_catalogue",
            "library_hash", "exporter_hash", "RUNTIME_DIR", "DEFAULT_LIBRARY",
            "DEFAULT_PACKAGE", "fmu_sources", "FMI3_SUBDIR", "parse_fmi_versions"]
 
@@ -62,6 +77,7 @@ class BuildResult:
     sources: dict[str, str]  # file name -> text, as put in sources/
     fmi_version: int = 2
     platforms: tuple[str, ...] = ()  # toolchain target names built into it
+    described: dict | None = None  # {"catalogue", "linear", "transfer"} (manifest fields)
 
 
 def _hash_files(paths: list[Path], root: Path) -> str:
@@ -129,18 +145,49 @@ def _explicit(name: str, tree) -> structure.ExplicitModel:
         raise BuildError(f"{name}: {exc}") from exc
 
 
+def read_catalogue(tree, package: str = DEFAULT_PACKAGE) -> catalogue.Catalogue:
+    """The checked catalogue declarations of the whole package (BuildError if bad)."""
+    try:
+        return catalogue.read(tree, package)
+    except frontend.ModelicaError as exc:
+        raise BuildError(str(exc)) from exc
+
+
+_UNDESCRIBED = {"catalogue": None, "linear": None, "transfer": None}
+
+
+def _describe(name: str, explicit: structure.ExplicitModel, cat: catalogue.Catalogue) -> dict:
+    """The manifest/modelDescription fields of class `name`: its declaration, checked
+    against its role's interface, and (force element, quarter car) its transfer function."""
+    decl = cat.get(name)
+    if decl is None:
+        return dict(_UNDESCRIBED)
+    try:
+        catalogue.check_interface(decl, explicit, cat)
+    except frontend.ModelicaError as exc:
+        raise BuildError(str(exc)) from exc
+    out = {"catalogue": decl.manifest(), "linear": None, "transfer": None}
+    if decl.role in transfer.ROLE_TRANSFER:
+        try:
+            d = transfer.derive(explicit, decl.role)
+        except transfer.TransferError as exc:
+            raise BuildError(f"{name} (__MountFMI(role=\"{decl.role}\")): {exc}") from exc
+        out["linear"], out["transfer"] = d.linear, d.transfer
+    return out
+
+
 def _generate(explicit: structure.ExplicitModel, identifier: str, runtime: dict[str, str],
-              runtime_digest: str, fmi_version: int):
+              runtime_digest: str, fmi_version: int, described: dict | None = None):
     tool = f"MountFMI exporter (pymoca {pymoca.__version__}, casadi {casadi.__version__})"
     if fmi_version == 2:
         c_sources = ["model.c"] + sorted(k for k in runtime if k.endswith(".c"))
-        gen = codegen.generate(explicit, identifier, c_sources, tool, runtime_digest)
+        gen = codegen.generate(explicit, identifier, c_sources, tool, runtime_digest, described)
         return gen, {"model.c": gen.model_c, **runtime,
                      "CMakeLists.txt": cmakelists(identifier, c_sources, 2)}
     # FMI 3: the same runtime without the FMI 2 glue and headers, plus buildDescription.xml
     files3 = {k: v for k, v in runtime.items() if not k.startswith("fmi2")}
     c_sources = ["model.c"] + sorted(k for k in files3 if k.endswith(".c"))
-    gen = codegen.generate3(explicit, identifier, c_sources, tool, runtime_digest)
+    gen = codegen.generate3(explicit, identifier, c_sources, tool, runtime_digest, described)
     return gen, {"model.c": gen.model_c, **files3, "buildDescription.xml": gen.build_description,
                  "CMakeLists.txt": cmakelists(identifier, c_sources, 3)}
 
@@ -230,13 +277,8 @@ def _runtime_digest(runtime: dict[str, str]) -> str:
 def fmu_sources(name: str, tree, runtime_digest: str | None = None, fmi_version: int = 2) -> tuple[codegen.GeneratedModel, structure.ExplicitModel, dict[str, str]]:
     """Generated sources of one FMU (model.c, runtime, headers; FMI 3: buildDescription.xml)
     and its description."""
-    runtime = _runtime_files()
-    if runtime_digest is None:
-        runtime_digest = _runtime_digest(runtime)
-    identifier = name.rsplit(".", 1)[-1]
-    explicit = _explicit(name, tree)
-    gen, files = _generate(explicit, identifier, runtime, runtime_digest, fmi_version)
-    return gen, explicit, files
+    (prep,) = _prepare(name, tree, (fmi_version,))
+    return prep[1], prep[2], prep[3]
 
 
 _OBJECT_CACHE: dict[str, Path] = {}
@@ -260,7 +302,10 @@ def _object(target: str, flags: list[str], name: str, text: str, src: Path) -> P
     # compiled outside the lock (threads build other FMUs meanwhile); a race compiles the
     # same bytes twice, and the rename makes the cached file appear whole
     tmp = obj.with_suffix(f".{threading.get_ident()}.tmp.o")
-    toolchain.compile_object(target, src / name, tmp, flags, f"{name} ({target})")
+    try:
+        toolchain.compile_object(target, src / name, tmp, flags, f"{name} ({target})")
+    except toolchain.CompileError as exc:
+        raise BuildError(str(exc)) from None
     os.replace(tmp, obj)
     with _OBJECT_LOCK:
         _OBJECT_CACHE[key] = obj
@@ -270,6 +315,13 @@ def _object(target: str, flags: list[str], name: str, text: str, src: Path) -> P
 def _compile(files: dict[str, str], identifier: str, workdir: Path, extra_flags=(),
              fmi_version: int = 2, targets=tuple(toolchain.TARGETS)) -> dict[str, bytes]:
     """The FMU's binaries/ entries, one per platform folder (darwin64: universal)."""
+    try:
+        return _compile_targets(files, identifier, workdir, extra_flags, fmi_version, targets)
+    except toolchain.CompileError as exc:
+        raise BuildError(str(exc)) from None
+
+
+def _compile_targets(files, identifier, workdir, extra_flags, fmi_version, targets):
     src = workdir / "sources"
     src.mkdir(parents=True, exist_ok=True)
     for name, text in files.items():
@@ -328,25 +380,29 @@ def _version_dir(out_dir: Path, fmi_version: int) -> Path:
     return Path(out_dir) / FMI3_SUBDIR if fmi_version == 3 else Path(out_dir)
 
 
-def _prepare(name: str, tree, versions=(2,)):
-    """Front end once, then the sources of every requested FMI version."""
+def _prepare(name: str, tree, versions=(2,), cat: catalogue.Catalogue | None = None):
+    """Front end and catalogue once, then the sources of every requested FMI version:
+    [(name, generated, explicit model, files, seconds, described)]."""
     t0 = time.perf_counter()
+    if cat is None:
+        cat = read_catalogue(tree, name.rsplit(".", 1)[0])
     runtime = _runtime_files()
     digest = _runtime_digest(runtime)
     identifier = name.rsplit(".", 1)[-1]
     explicit = _explicit(name, tree)
+    described = _describe(name, explicit, cat)
     t_front = time.perf_counter() - t0
     out = []
     for v in versions:
         t1 = time.perf_counter()
-        gen, files = _generate(explicit, identifier, runtime, digest, v)
-        out.append((name, gen, explicit, files, t_front + time.perf_counter() - t1))
+        gen, files = _generate(explicit, identifier, runtime, digest, v, described)
+        out.append((name, gen, explicit, files, t_front + time.perf_counter() - t1, described))
     return out
 
 
 def _finish(prepared, out_dir: Path, extra_flags=(), targets=tuple(toolchain.TARGETS)) -> BuildResult:
     """Compile and zip: the part that runs in parallel (it is subprocess-bound)."""
-    name, gen, explicit, files, seconds = prepared
+    name, gen, explicit, files, seconds, described = prepared
     t0 = time.perf_counter()
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -370,15 +426,17 @@ def _finish(prepared, out_dir: Path, extra_flags=(), targets=tuple(toolchain.TAR
               file=sys.stderr)
     return BuildResult(name, gen.model_identifier, path, gen.guid,
                        seconds + time.perf_counter() - t0,
-                       [v.name for v in explicit.states], files, gen.fmi_version, targets)
+                       [v.name for v in explicit.states], files, gen.fmi_version, targets,
+                       described)
 
 
 def _manifest_entry(res: BuildResult, lib_hash: str, exp_hash: str) -> dict:
-    return _entry_of(res.path, res.name, res.guid, res.states, lib_hash, exp_hash)
+    return _entry_of(res.path, res.name, res.guid, res.states, lib_hash, exp_hash,
+                     res.described)
 
 
 def _entry_of(path: Path, name: str, guid: str, states: list[str], lib_hash: str,
-              exp_hash: str) -> dict:
+              exp_hash: str, described: dict | None = None) -> dict:
     with zipfile.ZipFile(path) as z:
         md = z.read("modelDescription.xml")
         model_c = z.read("sources/model.c")
@@ -392,7 +450,7 @@ def _entry_of(path: Path, name: str, guid: str, states: list[str], lib_hash: str
             # libm functions without a deterministic twin (results may then differ by
             # platform in the last bits); empty for every shipped FMU
             "platform_libm": codegen.platform_math(model_c.decode()),
-            "states": states}
+            "states": states, **(described or _UNDESCRIBED)}
 
 
 def build_all(library: Path = DEFAULT_LIBRARY, out_dir: Path = DEFAULT_OUT,
@@ -413,6 +471,7 @@ def build_all(library: Path = DEFAULT_LIBRARY, out_dir: Path = DEFAULT_OUT,
         raise BuildError(str(exc)) from None
     toolchain.zig()   # a missing toolchain is one message before any work
     tree = frontend.load_library(library)
+    cat = read_catalogue(tree, package)   # the whole package, even for one class
     all_names = list_models(tree, package)
     if names:
         wanted = []
@@ -430,7 +489,7 @@ def build_all(library: Path = DEFAULT_LIBRARY, out_dir: Path = DEFAULT_OUT,
     with concurrent.futures.ThreadPoolExecutor(max_workers=jobs) as pool:
         futures = [pool.submit(_finish, prep, _version_dir(out_dir, prep[1].fmi_version),
                                extra_flags, targets)
-                   for n in wanted for prep in _prepare(n, tree, versions)]
+                   for n in wanted for prep in _prepare(n, tree, versions, cat)]
         for fut in futures:
             res = fut.result()
             results.append(res)
@@ -456,6 +515,7 @@ def build_all(library: Path = DEFAULT_LIBRARY, out_dir: Path = DEFAULT_OUT,
     manifest["models"] = dict(sorted(manifest["models"].items()))
     if MANIFEST_KEY3 in manifest:
         manifest[MANIFEST_KEY3] = dict(sorted(manifest[MANIFEST_KEY3].items()))
+    manifest["mounts"], manifest["roles"] = cat.mounts(), cat.roles()
     tmp = manifest_path.with_suffix(".json.tmp")
     tmp.write_text(json.dumps(manifest, indent=2, sort_keys=False) + "\n")
     os.replace(tmp, manifest_path)
@@ -479,6 +539,7 @@ def check_fresh(fmu_dir: Path = DEFAULT_OUT, library: Path = DEFAULT_LIBRARY,
     """
     fmu_dir = Path(fmu_dir)
     tree = frontend.load_library(library)
+    cat = read_catalogue(tree)
     versions = (2, 3) if (fmu_dir / FMI3_SUBDIR).is_dir() else (2,)
     problems = []
     fix = "python -m mountfmi build"
@@ -513,8 +574,8 @@ def check_fresh(fmu_dir: Path = DEFAULT_OUT, library: Path = DEFAULT_LIBRARY,
         if not present:
             continue
         stale = {}
-        for prep in _prepare(name, tree, present):
-            _, gen, _, files, _ = prep
+        for prep in _prepare(name, tree, present, cat):
+            _, gen, _, files, _, described = prep
             v, path = gen.fmi_version, paths[gen.fmi_version]
             expected = {"modelDescription.xml": gen.model_description,
                         **{f"sources/{k}": text for k, text in files.items()}}
@@ -527,7 +588,7 @@ def check_fresh(fmu_dir: Path = DEFAULT_OUT, library: Path = DEFAULT_LIBRARY,
             else:
                 prepared.append((prep, path))
                 entries_now[(v, ident)] = (path, name, gen.guid,
-                                           [x.name for x in prep[2].states])
+                                           [x.name for x in prep[2].states], described)
         if stale:   # one line per model, whichever FMI versions are stale
             parts = [f"{rel(ident, v)} is stale: {', '.join(d)} differ" for v, d in stale.items()]
             problems.append("; ".join(parts) + " from what modelica/ and the exporter generate "
@@ -560,7 +621,8 @@ def check_fresh(fmu_dir: Path = DEFAULT_OUT, library: Path = DEFAULT_LIBRARY,
                                     f"{', '.join(differ)} differ from a rebuild with the pinned "
                                     f"toolchain (ziglang {toolchain.ZIGLANG_VERSION}) -- run {cmd}")
     # last, and only for FMUs found fresh: a stale FMU's entry is stale too, one line is enough
-    problems += _check_manifest(fmu_dir, entries_now, fix_for, known if models is all_models else None)
+    problems += _check_manifest(fmu_dir, entries_now, fix_for,
+                                known if models is all_models else None, cat)
     return problems
 
 
@@ -568,14 +630,17 @@ def check_fresh(fmu_dir: Path = DEFAULT_OUT, library: Path = DEFAULT_LIBRARY,
 # record the state of the whole library and exporter at the FMU's last build (provenance):
 # they change with any edit anywhere, also one that leaves this FMU's bytes as they are.
 _CONTENT_FIELDS = ("class", "guid", "model_description_sha256", "model_c_sha256",
-                   "binaries_sha256", "platform_libm", "states", "path")
+                   "binaries_sha256", "platform_libm", "states", "path", "catalogue",
+                   "linear", "transfer")
 
 
-def _check_manifest(fmu_dir: Path, entries_now: dict, fix_for, known: set | None) -> list[str]:
+def _check_manifest(fmu_dir: Path, entries_now: dict, fix_for, known: set | None,
+                    cat: catalogue.Catalogue | None = None) -> list[str]:
     """The manifest is the catalogue of the FMUs: every checked FMU's entry must describe
     it as a build does now (class, GUID, hashes of the modelDescription, model.c and every
-    binary), and (whole check: `known`, the library's model identifiers) no entry may name
-    a model the library does not have."""
+    binary, catalogue declaration, linearity and transfer function), its "mounts" and
+    "roles" must be the library's declarations now (`cat`), and (whole check: `known`,
+    the library's model identifiers) no entry may name a model the library does not have."""
     path = fmu_dir / "manifest.json"
     if not path.is_file():
         return [f"{path} is missing -- run `python -m mountfmi build --fmi 2,3`"]
@@ -584,9 +649,9 @@ def _check_manifest(fmu_dir: Path, entries_now: dict, fix_for, known: set | None
     except (OSError, json.JSONDecodeError) as exc:
         return [f"{path} is unreadable ({exc}) -- run `python -m mountfmi build --fmi 2,3`"]
     out = []
-    for (v, ident), (fmu, name, guid, states) in sorted(entries_now.items()):
+    for (v, ident), (fmu, name, guid, states, described) in sorted(entries_now.items()):
         key = MANIFEST_KEY3 if v == 3 else "models"
-        want = _entry_of(fmu, name, guid, states, "", "")
+        want = _entry_of(fmu, name, guid, states, "", "", described)
         if v == 3:
             want["path"] = f"{FMI3_SUBDIR}/{ident}.fmu"
         have = manifest.get(key, {}).get(ident)
@@ -595,6 +660,11 @@ def _check_manifest(fmu_dir: Path, entries_now: dict, fix_for, known: set | None
         if fields:
             out.append(f"manifest.json: the entry of {ident}{' (FMI 3)' if v == 3 else ''} is "
                        f"stale ({', '.join(fields)}) -- run {fix_for(ident, [v])}")
+    if cat is not None:
+        for key, now in (("mounts", cat.mounts()), ("roles", cat.roles())):
+            if manifest.get(key) != now:
+                out.append(f"manifest.json: the catalogue's \"{key}\" is not what the library "
+                           f"declares now -- run `python -m mountfmi build --fmi 2,3`")
     if known is not None:
         for key, v in (("models", 2), (MANIFEST_KEY3, 3)):
             for ident in sorted(manifest.get(key, {})):
