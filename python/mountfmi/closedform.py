@@ -23,18 +23,12 @@ from typing import Mapping, Optional
 
 import numpy as np
 
+from . import parameters as _parameters
+
 MOUNTS = ("parallel", "series", "typeI", "typeII")
 
 #: Defaults from Tables 1 and 2 of the article (SI units: kg, N/m, N s/m).
-DEFAULTS: Mapping[str, float] = MappingProxyType(
-    {"M": 250.0, "K": 16000.0, "C": 1000.0, "Cd": 1000.0, "Kd": 8000.0})
-
-_PARAMS = {
-    "parallel": ("M", "K", "C"),
-    "series": ("M", "K", "C"),
-    "typeI": ("M", "K", "C", "Cd"),
-    "typeII": ("M", "K", "C", "Kd"),
-}
+DEFAULTS: Mapping[str, float] = _parameters.DEFAULTS
 
 #: The parameter sweeps plotted in the article (Tables 1 and 2), per mount.
 ARTICLE_SWEEPS: Mapping[str, Mapping[str, tuple]] = MappingProxyType({
@@ -47,40 +41,15 @@ ARTICLE_SWEEPS: Mapping[str, Mapping[str, tuple]] = MappingProxyType({
 
 def parameters_of(mount: str) -> tuple:
     """Names of the parameters the mount uses, e.g. ("M", "K", "C", "Kd")."""
-    _check_mount(mount)
-    return _PARAMS[mount]
-
-
-def _check_mount(mount: str) -> None:
-    if mount not in _PARAMS:
-        raise ValueError(f"unknown mount {mount!r}; expected one of {MOUNTS}")
+    return tuple(_parameters.table_of(mount, MOUNTS))
 
 
 def validate_parameters(mount: str, **params) -> dict:
-    """Defaults filled in and every value checked: finite and > 0, names known.
-
-    Zero Cd or Kd is rejected too: those limits are the series mount, use it instead.
-    Returns a dict of float or float arrays (arrays are kept for broadcasting).
-    """
-    _check_mount(mount)
-    allowed = _PARAMS[mount]
-    unknown = [name for name in params if name not in allowed]
-    if unknown:
-        raise ValueError(f"parameter {unknown[0]!r} is not used by the {mount} mount "
-                         f"(it takes {', '.join(allowed)})")
-    out = {}
-    for name in allowed:
-        value = params.get(name, DEFAULTS[name])
-        try:
-            arr = np.asarray(value, dtype=float)
-        except (TypeError, ValueError):
-            raise ValueError(f"parameter {name!r} must be a real number, got {value!r}") from None
-        if not np.all(np.isfinite(arr)):
-            raise ValueError(f"parameter {name!r} must be finite, got {value!r}")
-        if not np.all(arr > 0):
-            raise ValueError(f"parameter {name!r} must be > 0, got {value!r}")
-        out[name] = float(arr) if arr.ndim == 0 else arr
-    return out
+    """Defaults filled in and every value checked (mountfmi.parameters.check): finite
+    and > 0, names known. Zero Cd or Kd is rejected too: those limits are the series
+    mount, use it instead. Returns a dict of float or float arrays (arrays are kept for
+    broadcasting)."""
+    return _parameters.check(mount, params, models=MOUNTS, arrays=True)
 
 
 # --------------------------------------------------------------------------- k(s), T(s)

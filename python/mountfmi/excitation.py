@@ -12,6 +12,11 @@ signal is a small frozen dataclass with
 Line-spectrum signals (Sine, Multisine, BandLimitedRandom, ISO8608Road) are sums of
 cosines A_k cos(w_k t + phi_k) and also expose frequencies_hz, amplitudes, phases
 (cosine convention) and, when the lines sit on a harmonic grid, `period`.
+
+Wrappers build the experiments' signals from these: Faded (a C^3 fade in/out, so the
+mount's slow modes start quietly), Shifted (delayed), Repeated (a burst, periodically)
+and Tabulated (a line spectrum on its sampling grid, one table lookup a sample); Slot
+stands for a signal swapped between runs.
 """
 from __future__ import annotations
 
@@ -425,6 +430,155 @@ class Pulse(Excitation):
             wm = 2 * np.pi * m / tau
             out = out + (c * E(w) if m == 0 else 0.5 * c * (E(w - wm) + E(w + wm)))
         return self.amplitude * out * np.exp(-1j * w * self.start)
+
+
+# ------------------------------------------------------------------ wrappers
+# Signals made from a signal: faded, delayed, repeated or tabulated. They keep the
+# exact derivatives, so a master can pass them as input derivatives like the rest.
+
+def _smoothstep_poly():
+    # C^3 smoothstep x^4 (35 - 84 x + 70 x^2 - 20 x^3): 0 -> 1 with 3 derivatives 0 at ends
+    return np.polynomial.Polynomial([0, 0, 0, 0, 35, -84, 70, -20])
+
+
+_SMOOTH = _smoothstep_poly()
+_SMOOTH_D = [_SMOOTH.deriv(k) for k in range(5)]
+
+
+class Faded(Excitation):
+    """signal(t) times a C^3 envelope: 0 before t_on, rising over fade_in, 1, then
+    falling over fade_out from t_off (None: never). Exact derivatives (Leibniz rule).
+
+    A smooth fade-in keeps the start-up transient of the mount's slow modes small, so a
+    sine or multisine settles in a few periods instead of the ~40 s the lightly damped
+    type II pole would need after an abrupt start.
+    """
+
+    def __init__(self, signal, fade_in: float, t_on: float = 0.0,
+                 t_off: Optional[float] = None, fade_out: Optional[float] = None):
+        self.signal = signal
+        self.fade_in = float(fade_in)
+        self.t_on = float(t_on)
+        self.t_off = None if t_off is None else float(t_off)
+        self.fade_out = self.fade_in if fade_out is None else float(fade_out)
+        for attr in ("frequencies_hz", "amplitudes", "phases", "period"):
+            if hasattr(signal, attr):
+                setattr(self, attr, getattr(signal, attr))
+
+    @property
+    def band_hz(self):
+        return self.signal.band_hz
+
+    @staticmethod
+    def _ramp(t, t0, T, n):
+        """n-th time derivative of S((t - t0) / T), S the C^3 smoothstep (0 -> 1)."""
+        if T <= 0:
+            return (t >= t0).astype(float) if n == 0 else np.zeros_like(t)
+        x = (t - t0) / T
+        out = np.zeros_like(t)
+        inside = (x > 0) & (x < 1)
+        out[inside] = _SMOOTH_D[n](x[inside]) / T ** n
+        if n == 0:
+            out[x >= 1] = 1.0
+        return out
+
+    def _env(self, t, n):
+        a = [self._ramp(t, self.t_on, self.fade_in, k) for k in range(n + 1)]
+        if self.t_off is None:
+            return a[n]
+        b = [(1.0 if k == 0 else 0.0) - self._ramp(t, self.t_off, self.fade_out, k)
+             for k in range(n + 1)]
+        return sum(math.comb(n, k) * a[k] * b[n - k] for k in range(n + 1))
+
+    def _nth(self, t, n):
+        g = self.signal.derivatives(t, n) if n else self.signal.derivatives(t, 0)
+        total = np.zeros_like(t)
+        for k in range(n + 1):
+            total = total + math.comb(n, k) * self._env(t, k) * g[n - k]
+        return total
+
+
+class Shifted(Excitation):
+    """signal(t - delay)."""
+
+    def __init__(self, signal, delay):
+        self.signal, self.delay = signal, float(delay)
+
+    @property
+    def band_hz(self):
+        return self.signal.band_hz
+
+    def _nth(self, t, n):
+        return self.signal.derivatives(t - self.delay, n)[n]
+
+
+class Repeated(Excitation):
+    """signal(t mod period): a burst repeated (the burst must start and end at rest)."""
+
+    def __init__(self, signal, period):
+        self.signal, self.period = signal, float(period)
+
+    @property
+    def band_hz(self):
+        return self.signal.band_hz
+
+    def _nth(self, t, n):
+        return self.signal.derivatives(np.mod(t, self.period), n)[n]
+
+
+class Tabulated(Excitation):
+    """A periodic line-spectrum signal tabulated over one period on the grid dt (one
+    inverse FFT per derivative order): the same values as the line sum, to round-off,
+    at O(1) cost a sample instead of O(lines). Off-grid times fall back to the sum."""
+
+    def __init__(self, signal, dt, orders=4):
+        self.signal = signal
+        self.period = float(signal.period)
+        n = int(round(self.period / dt))
+        if abs(n * dt - self.period) > 1e-9 * self.period:
+            raise ValueError("the table step must divide the period")
+        self.dt, self.n = self.period / n, n
+        for attr in ("frequencies_hz", "amplitudes", "phases"):
+            setattr(self, attr, getattr(signal, attr))
+        m = np.rint(np.asarray(signal.frequencies_hz) * self.period).astype(int)
+        if m.max() >= n // 2:
+            raise ValueError("table too coarse for the highest line")
+        base = 0.5 * n * np.asarray(signal.amplitudes) * np.exp(1j * np.asarray(signal.phases))
+        w = 2 * np.pi * m / self.period
+        self._tab = []
+        for k in range(orders + 1):
+            X = np.zeros(n // 2 + 1, complex)
+            np.add.at(X, m, base * (1j * w) ** k)
+            self._tab.append(np.fft.irfft(X, n))
+
+    @property
+    def band_hz(self):
+        return self.signal.band_hz
+
+    def _nth(self, t, n):
+        x = t / self.dt
+        j = np.rint(x)
+        if n < len(self._tab) and np.all(np.abs(x - j) <= 1e-6):
+            return self._tab[n][np.mod(j.astype(np.int64), self.n)]
+        return self.signal.derivatives(t, n)[n]
+
+
+class Slot(Excitation):
+    """Stands for `target`, which can be swapped between runs: a master built once on a
+    Slot (and its FMU instances) then serves every signal of an experiment."""
+
+    def __init__(self, target=None):
+        self.target = target
+
+    @property
+    def band_hz(self):
+        return self.target.band_hz
+
+    def derivatives(self, t, order=3):
+        return self.target.derivatives(t, order)
+
+    def _nth(self, t, n):
+        return self.target.derivatives(t, n)[n]
 
 
 def _positive(**values):

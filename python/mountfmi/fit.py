@@ -63,6 +63,7 @@ import numpy as np
 from scipy import optimize, stats
 
 from . import closedform as cf
+from . import parameters
 from . import rig as rig_mod
 from .estimate import FRF
 
@@ -361,13 +362,12 @@ def fit(measured: FRF, model: str = "typeII", fit: Optional[Sequence[str]] = Non
     base = _defaults(model, fmu)
     if model in RIG and not (fixed and "M" in fixed):
         base["M"] = rig_mod.DEFAULTS["M"]
+    limits = {n: parameters.Limit() for n in allowed}     # every parameter > 0
     for src, what in ((fixed or {}, "fixed"), (initial or {}, "initial")):
-        for n, v in src.items():
-            if n not in allowed:
-                raise ValueError(f"{what} parameter {n!r} is not one of the {model} model's "
-                                 f"({', '.join(allowed)})")
-            if not (isinstance(v, (int, float, np.floating)) and math.isfinite(v) and v > 0):
-                raise ValueError(f"{what} parameter {n} must be finite and > 0, got {v!r}")
+        bad = f"{what} parameter {{name}} must be finite and {{bound}}, got {{value!r}}"
+        parameters.check(model, src, table=limits, defaults=False, messages={
+            "name": f"{what} parameter {{name!r}} is not one of the {model} model's "
+                    "({allowed})", "number": bad, "finite": bad, "range": bad})
     overlap = set(fixed or {}) & set(names)
     if overlap:
         raise ValueError(f"{', '.join(sorted(overlap))} both fixed and fitted")
@@ -557,7 +557,7 @@ def _assignments(text_items, what) -> dict:
 
 
 def register_cli(sub) -> None:
-    """`python -m mountfmi fit` (registered by mountfmi.rig's register_cli too)."""
+    """`python -m mountfmi fit` (called by mountfmi.cli)."""
     if "fit" in getattr(sub, "choices", {}):
         return
     p = sub.add_parser(

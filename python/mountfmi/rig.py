@@ -79,6 +79,7 @@ from scipy import optimize, signal
 
 from . import estimate as est
 from . import excitation as ex
+from . import parameters
 
 __all__ = ["CONFIGS", "FMU_NAME", "PAD_SHAPE", "DEFAULTS", "ETA_TARGET", "BAND", "F_REF",
            "validate_params", "pad_stiffness", "loss_factor", "storage_stiffness",
@@ -114,22 +115,17 @@ def default_fmu_dir() -> Path:
     return Path(__file__).resolve().parents[2] / "fmus"
 
 
+#: The rig's limits (mountfmi.parameters): every parameter finite and > 0.
+_LIMITS = MappingProxyType({name: parameters.Limit(value) for name, value in DEFAULTS.items()})
+_MESSAGES = {"name": "unknown rig parameter {name!r}; the rig takes {allowed}",
+             "number": "rig parameter {name!r} must be a number, got {value!r}",
+             "finite": "rig parameter {name!r} must be finite and {bound}, got {value!r}",
+             "range": "rig parameter {name!r} must be finite and {bound}, got {value!r}"}
+
+
 def validate_params(params: Optional[Mapping] = None) -> dict:
     """DEFAULTS with `params` applied; names checked, values finite and > 0."""
-    params = dict(params or {})
-    out = dict(DEFAULTS)
-    for name, value in params.items():
-        if name not in DEFAULTS:
-            raise ValueError(f"unknown rig parameter {name!r}; the rig takes "
-                             f"{', '.join(DEFAULTS)}")
-        try:
-            v = float(value)
-        except (TypeError, ValueError):
-            raise ValueError(f"rig parameter {name!r} must be a number, got {value!r}") from None
-        if not (math.isfinite(v) and v > 0):
-            raise ValueError(f"rig parameter {name!r} must be finite and > 0, got {value!r}")
-        out[name] = v
-    return out
+    return parameters.check("rig", params, table=_LIMITS, messages=_MESSAGES)
 
 
 def _check_config(config: str) -> None:
@@ -633,7 +629,7 @@ def _parse_set(items) -> dict:
 
 
 def register_cli(sub) -> None:
-    """`python -m mountfmi rig` (and `fit`, from mountfmi.fit)."""
+    """`python -m mountfmi rig` (called by mountfmi.cli)."""
     p = sub.add_parser(
         "rig", help="virtual impact-hammer test of the article's rig (Figures 6-8)",
         description="Simulate hammer hits on the rig FMUs (RigParallel, RigSeries), add "
@@ -667,11 +663,6 @@ def register_cli(sub) -> None:
                    help="output folder (default results/rig-YYYYmmdd-HHMMSS)")
     p.add_argument("--no-plot", action="store_true", help="skip the PNG")
     p.set_defaults(func=_cmd_rig)
-    try:
-        from . import fit
-        fit.register_cli(sub)
-    except ImportError:
-        pass
 
 
 def _cmd_rig(args) -> int:

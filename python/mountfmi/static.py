@@ -18,9 +18,10 @@ FMUs with g = 9.81 (the travel settles at -sag, or falls at -M g / C).
 """
 from __future__ import annotations
 
-import math
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 from typing import Optional
+
+from . import parameters
 
 __all__ = ["StaticResponse", "static_response", "MOUNTS"]
 
@@ -28,8 +29,11 @@ MOUNTS = ("parallel", "series", "typeI", "typeII", "typeIII")
 _NAMES = {"parallel": "parallel mount", "series": "series mount",
           "typeI": "extended series mount type I", "typeII": "extended series mount type II",
           "typeIII": "extended series mount type III"}
-_NEEDS = {"parallel": ("K",), "series": ("K", "C"), "typeI": ("K", "C", "Cd"),
-          "typeII": ("K", "C", "Kd"), "typeIII": ("K", "C", "Cd", "Kd")}
+#: Under a constant load a zero sub-mount element is meaningful (Kd = 0: type II is the
+#: series mount, and creeps), so Cd and Kd may be 0 here; they have no default.
+_AT_REST = {"Cd": replace(parameters.MOUNTS["typeIII"]["Cd"], default=None, closed=True),
+            "Kd": replace(parameters.MOUNTS["typeIII"]["Kd"], default=None, closed=True)}
+_LOAD = {"g": parameters.Limit(9.81, "m/s^2", closed=True)}
 
 
 @dataclass(frozen=True)
@@ -56,16 +60,6 @@ class StaticResponse:
         return asdict(self)
 
 
-def _check(name, value, allow_zero=False):
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a number, got {value!r}") from None
-    if not math.isfinite(v) or v < 0 or (v == 0 and not allow_zero):
-        raise ValueError(f"{name} must be finite and {'>= 0' if allow_zero else '> 0'}, got {value!r}")
-    return v
-
-
 def static_response(mount: str, M: float = 250.0, K: float = 16000.0, C: float = 1000.0,
                     Cd: Optional[float] = None, Kd: Optional[float] = None,
                     g: float = 9.81) -> StaticResponse:
@@ -74,20 +68,13 @@ def static_response(mount: str, M: float = 250.0, K: float = 16000.0, C: float =
     Cd is needed for type I/III and Kd for type II/III (Kd = 0 turns type II into the
     series mount, which is reported as creeping). Values in SI units.
     """
-    if mount not in MOUNTS:
-        raise ValueError(f"unknown mount {mount!r}; expected one of {', '.join(MOUNTS)}")
-    M = _check("M", M)
-    g = _check("g", g, allow_zero=True)
-    K = _check("K", K)
-    C = _check("C", C)
-    if "Cd" in _NEEDS[mount]:
-        if Cd is None:
-            raise ValueError(f"the {mount} mount needs Cd")
-        Cd = _check("Cd", Cd, allow_zero=True)
-    if "Kd" in _NEEDS[mount]:
-        if Kd is None:
-            raise ValueError(f"the {mount} mount needs Kd")
-        Kd = _check("Kd", Kd, allow_zero=True)
+    spec = parameters.table_of(mount, MOUNTS)
+    spec = {n: _AT_REST.get(n, lim) for n, lim in spec.items()}
+    given = {n: v for n, v in dict(M=M, K=K, C=C, Cd=Cd, Kd=Kd).items()
+             if n in spec and not (v is None and n in _AT_REST)}
+    p = parameters.check(mount, given, table=spec)
+    M, K, C, Cd, Kd = p["M"], p["K"], p["C"], p.get("Cd"), p.get("Kd")
+    g = parameters.check("load", {"g": g}, table=_LOAD)["g"]
     F = M * g
     name = _NAMES[mount]
     if mount == "parallel":

@@ -36,6 +36,7 @@ from typing import Mapping
 import numpy as np
 
 from . import closedform as cf
+from . import parameters
 
 __all__ = ["MOUNTS", "FMU_NAMES", "OUTPUTS", "WHEEL_DEFAULTS", "DEFAULTS", "split_parameters",
            "responses_s", "frequency_response", "transmissibility", "mode_frequencies_hz",
@@ -58,6 +59,12 @@ OUTPUTS = ("s_body", "a_body", "s_wheel", "travel", "f_tyre")
 #: 12.5 times stiffer than the article's main spring, wheel hop near 11.7 Hz.
 WHEEL_DEFAULTS: Mapping[str, float] = MappingProxyType({"m_u": 40.0, "kt": 200000.0, "ct": 50.0})
 
+#: Their limits: m_u and kt > 0, ct >= 0 (0: an undamped tyre).
+_WHEEL = MappingProxyType({
+    "m_u": parameters.Limit(WHEEL_DEFAULTS["m_u"], "kg"),
+    "kt": parameters.Limit(WHEEL_DEFAULTS["kt"], "N/m"),
+    "ct": parameters.Limit(WHEEL_DEFAULTS["ct"], "N s/m", closed=True)})
+
 DEFAULTS: Mapping[str, float] = MappingProxyType({**cf.DEFAULTS, **WHEEL_DEFAULTS})
 
 
@@ -67,16 +74,10 @@ def split_parameters(mount: str, **params) -> tuple[dict, dict]:
     The mount's names follow closedform (M, K, C and Cd or Kd, all > 0); m_u and kt must
     be > 0, ct >= 0 (0: an undamped tyre).
     """
-    wheel = {}
-    for name, default in WHEEL_DEFAULTS.items():
-        value = params.pop(name, default)
-        arr = np.asarray(value, dtype=float)
-        ok = np.all(np.isfinite(arr)) and (np.all(arr >= 0) if name == "ct" else np.all(arr > 0))
-        if not ok:
-            need = ">= 0" if name == "ct" else "> 0"
-            raise ValueError(f"parameter {name!r} must be finite and {need}, got {value!r}")
-        wheel[name] = float(arr) if arr.ndim == 0 else arr
-    return cf.validate_parameters(mount, **params), wheel
+    spec = {**parameters.table_of(mount, cf.MOUNTS), **_WHEEL}
+    p = parameters.check(mount, params, table=spec, arrays=True)
+    wheel = {name: p.pop(name) for name in _WHEEL}
+    return p, wheel
 
 
 def responses_s(mount: str, s, **params) -> dict:

@@ -30,6 +30,7 @@ from typing import Mapping, Sequence
 import networkx as nx
 
 from ..fmu import FMUError, LoadedFMU, open_fmu
+from ..parameters import any_mount, check as check_parameters
 
 __all__ = ["AssemblyError", "Component", "Connection", "ExternalInput", "Assembly",
            "FMUInfo", "fmu_info", "quarter_car", "MOUNT_FMUS", "QUARTER_CAR_FMUS",
@@ -445,9 +446,11 @@ def quarter_car(mount: str, assembly: str = "stitched", params: Mapping[str, flo
     if not d.is_dir() and not d.is_absolute():
         d = Path(__file__).resolve().parents[3] / d
     params = dict(params or {})
-    for k in params:
-        if k not in ("M", "K", "C", "Cd", "Kd"):
-            raise AssemblyError(f"unknown quarter-car parameter {k!r} (M, K, C, Cd, Kd)")
+    # names any mount takes (the FMU then says which it lacks); the values go to the FMUs
+    # as given, which report their own errors (M = 0: "M must be non-zero")
+    check_parameters(mount, params, table=any_mount(), defaults=False, values=False,
+                     error=AssemblyError,
+                     messages={"name": "unknown quarter-car parameter {name!r} ({allowed})"})
     body_p = {k: v for k, v in params.items() if k == "M"}
     mount_p = {k: v for k, v in params.items() if k != "M"}
     if base is None and assembly != "stitched":

@@ -1,0 +1,103 @@
+"""The `run` verb: one experiment from the command line, CSV (and a Bode figure) out.
+
+Usage errors (a bad mount, option, grid or file name) exit 2 with one line; a failure of
+the FMUs or the co-simulation exits 1.
+"""
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+from .request import (ASSEMBLIES, METHODS, MOUNTS, check_fmi, default_fmu_dir, fmu_folder,
+                      parse_freq, parse_set, validate_params)
+from .run import transmissibility
+
+
+def register_cli(subparsers) -> None:
+    """The `run` verb: one experiment, CSV out (called by mountfmi.cli)."""
+    p = subparsers.add_parser(
+        "run", help="run one transmissibility experiment and write a CSV",
+        description="Run one experiment (assembly + base signal + estimator) and write "
+                    "the transmissibility as CSV. Example: python -m mountfmi run --mount "
+                    "series --assembly monolithic --method multisine --set C=1000 "
+                    "--freq 0.1:100:200:log --out series.csv --plot series.png")
+    p.add_argument("--mount", required=True, choices=MOUNTS)
+    p.add_argument("--assembly", default="monolithic", choices=ASSEMBLIES)
+    p.add_argument("--method", default="multisine", choices=METHODS)
+    p.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
+                   help="mount parameter (M, K, C, Cd, Kd), repeatable")
+    p.add_argument("--freq", default="0.1:100:200:log", metavar="START:STOP:N:log|lin",
+                   help="frequency grid in Hz (default 0.1:100:200:log)")
+    p.add_argument("--out", required=True, help="CSV file to write")
+    p.add_argument("--plot", default=None, help="also draw a Bode figure (PNG, PDF, SVG)")
+    p.add_argument("--fmu-dir", default=None, help="folder with the FMUs (default fmus/)")
+    p.add_argument("--tolerance", type=float, default=None,
+                   help="FMU integrator relative tolerance (default 1e-10)")
+    p.add_argument("--fmi", default="2", metavar="2|3",
+                   help="FMI version of the FMUs: 2 (default, fmus/) or 3 (fmus/fmi3/)")
+    p.set_defaults(func=_cmd_run)
+
+
+def _cmd_run(args) -> int:
+    from ..cli import UsageError
+    try:
+        fmi = check_fmi(args.fmi)
+    except ValueError:
+        raise UsageError(f"run: --fmi {args.fmi!r}: expected 2 or 3") from None
+    try:
+        freqs = parse_freq(args.freq)
+        params = validate_params(args.mount, parse_set(args.set))
+    except ValueError as exc:
+        raise UsageError(f"run: {exc}") from None
+    out = Path(args.out)
+    if not out.parent.is_dir():
+        raise UsageError(f"run: --out {out}: folder {out.parent} does not exist")
+    if args.plot is not None:
+        pp = Path(args.plot)
+        if pp.suffix.lower() not in (".png", ".pdf", ".svg"):
+            raise UsageError(f"run: --plot {pp}: use a .png, .pdf or .svg file name")
+    options = {}
+    fmu_dir = Path(args.fmu_dir) if args.fmu_dir else default_fmu_dir()
+    if not fmu_dir.is_dir():
+        raise UsageError(f"run: --fmu-dir {fmu_dir} is not a folder")
+    if fmi == 3 and not fmu_folder(fmu_dir, 3).is_dir():
+        raise UsageError(f"run: --fmi 3: {fmu_folder(fmu_dir, 3)} (the FMI 3 FMUs) is not a folder")
+    if fmi == 3:
+        options["fmi"] = 3
+    if args.tolerance is not None:
+        if not args.tolerance > 0:
+            raise UsageError("run: --tolerance must be > 0")
+        options["tolerance"] = args.tolerance
+    try:
+        res = transmissibility(args.mount, freqs, params, method=args.method,
+                               assembly=args.assembly, fmu_dir=fmu_dir, **options)
+    except ValueError as exc:
+        raise UsageError(f"run: {exc}") from None
+    except Exception as exc:   # an FMU or co-simulation failure: not a usage error
+        print(f"run failed: {str(exc).splitlines()[0] if str(exc) else type(exc).__name__}",
+              file=sys.stderr)
+        return 1
+    try:
+        res.write_csv(out)
+        if args.plot:
+            from ..plots import bode_figure
+            bode_figure([res], args.plot, f"{args.mount} mount, {args.method} on "
+                                          f"{args.assembly} ({_param_text(params)})")
+    except OSError as exc:
+        print(f"run failed: cannot write {exc.filename or out}: {exc.strerror or exc}",
+              file=sys.stderr)
+        return 1
+    print(f"{args.mount} {args.method} {args.assembly}: {res.frequency_hz.size} points "
+          f"{res.frequency_hz[0]:g}-{res.frequency_hz[-1]:g} Hz in "
+          f"{res.info['seconds']:.2f} s -> {out}")
+    if res.closed_form is not None:
+        print(f"largest error against {res.info.get('closed_form_source', 'the reference')}: "
+              f"|T| {100 * res.max_magnitude_error:.4f} %, phase "
+              f"{res.max_phase_error_deg:.4f} deg")
+    for w in res.info.get("warnings", []):
+        print(f"warning: {w}", file=sys.stderr)
+    return 0
+
+
+def _param_text(params):
+    return ", ".join(f"{k}={v:g}" for k, v in params.items())
