@@ -5,14 +5,32 @@ The master compiles its fixed-step communication step into a list of operations
 are bitwise those of the Python loop, which stays the fallback.  The shared library is
 compiled once per source digest with the system C compiler (``$CC``, else cc or gcc)
 into a per-user cache (``$MOUNTFMI_CACHE``, else ``$XDG_CACHE_HOME/mountfmi`` or
-``~/.cache/mountfmi``), written atomically so parallel sweep workers can race safely.
-``MOUNTFMI_KERNEL=python`` disables it; no compiler means the Python loop, said in
-`status()`.
+``~/.cache/mountfmi``).  ``MOUNTFMI_KERNEL=python`` disables it; no compiler means the
+Python loop, said in `status()`.
+
+The cache is native code, so it is trusted only as far as it is checked:
+
+* the folder must be ours and not group/world-writable (mountfmi.cache.cache_dir; else
+  a private temporary folder is used, with a one-line warning);
+* ``kernel-<digest>.so`` comes with a sidecar ``kernel-<digest>.so.json`` written at
+  build: ``{"format": 1, "file", "size", "sha256", "source_sha256", "cflags",
+  "compiler", "version"}``.  Before every dlopen the library is opened (O_NOFOLLOW,
+  ours, not writable by others), read, and its size and SHA-256 compared with the
+  sidecar; it is then loaded through that descriptor (/proc/self/fd/N), so the bytes
+  loaded are the bytes checked.  A truncated, bit-flipped, empty, foreign or
+  sidecar-less entry is removed and rebuilt; if the rebuild fails, the Python loop.
+* a build compiles to a temporary file, fsyncs it, renames it into place, then writes
+  the sidecar the same way and fsyncs the folder; builders take an flock on
+  ``.kernel-<digest>.lock`` and look again once they hold it, so concurrent processes
+  (a sweep's pool) build once and never see a half-written file.  Without locks (some
+  network file systems) they still only load what they verified or built themselves.
 """
 from __future__ import annotations
 
+import contextlib
 import ctypes
 import hashlib
+import json
 import os
 import shutil
 import subprocess
@@ -20,6 +38,8 @@ import tempfile
 from pathlib import Path
 
 import numpy as np
+
+from .. import cache
 
 __all__ = ["load", "status", "OP", "WIDTH", "CFLAGS", "VERSION", "CALL_NAMES", "program",
            "address", "run"]
@@ -75,32 +95,20 @@ def run(lib, ops, nops, rec_ops, nrec, t0, h, stop, k_begin, k_end, n, every, co
                            ctypes.byref(n_rec), ctypes.byref(ih), ctypes.byref(fk),
                            ctypes.byref(fo))
     return st, n_rec.value, ih.value, fk.value, fo.value
+
+
 _lib = None
 _status = "not loaded"
+_fds: list[int] = []      # descriptors of loaded kernels, open for the process's life
 
-
-def _private_tmp() -> Path:
-    """$TMPDIR/mountfmi-<uid>, created 0700 and refused unless it is ours alone: a
-    shared library loaded from a folder others can write to would run their code."""
-    d = Path(tempfile.gettempdir()) / f"mountfmi-{os.getuid()}"
-    d.mkdir(mode=0o700, exist_ok=True)
-    st = d.stat()
-    if st.st_uid != os.getuid() or st.st_mode & 0o022:
-        raise OSError(f"{d} is not private to this user")
-    return d
+#: the sidecar's format number (see _sidecar)
+SIDECAR_FORMAT = 1
 
 
 def _cache_dir() -> Path:
-    env = os.environ.get("MOUNTFMI_CACHE")
-    if env:
-        return Path(env)
-    xdg = os.environ.get("XDG_CACHE_HOME")
-    if xdg:
-        return Path(xdg) / "mountfmi"
-    try:
-        return Path.home() / ".cache" / "mountfmi"
-    except (RuntimeError, KeyError):   # no HOME and no passwd entry
-        return _private_tmp()
+    """The cache folder, checked private by mountfmi.cache (owned by us, not writable
+    by others), else a private temporary one, said in one line on stderr."""
+    return cache.cache_dir()
 
 
 def _compiler():
@@ -110,22 +118,142 @@ def _compiler():
     return None
 
 
-def _build(target: Path) -> None:
+def _key() -> str:
+    """SHA-256 of the kernel source and the flags: what a cached library is built from."""
+    return hashlib.sha256(_SOURCE.read_bytes() + " ".join(CFLAGS).encode()).hexdigest()
+
+
+def _sidecar(target: Path) -> Path:
+    return target.with_name(target.name + ".json")
+
+
+def _verified(target: Path, key: str) -> tuple[int | None, str]:
+    """(an open descriptor of `target`, "") when the cached library is private (ours,
+    not writable by others, a regular file) and its bytes are those its sidecar
+    recorded at build; else (None, why not)."""
+    try:
+        fd, st = cache.open_private(target)
+    except FileNotFoundError:
+        return None, "not built yet"
+    except OSError as exc:
+        return None, f"the cached library is refused ({exc})"
+    try:
+        data = cache.read_fd(fd)
+        side = _sidecar(target)
+        try:
+            meta = json.loads(cache.read_private(side, limit=1 << 16))
+        except FileNotFoundError:
+            return _close(fd, f"{target.name} has no sidecar {side.name}")
+        except (OSError, ValueError) as exc:
+            return _close(fd, f"its sidecar is unreadable ({exc})")
+        if not isinstance(meta, dict) or meta.get("format") != SIDECAR_FORMAT:
+            return _close(fd, "its sidecar is not of format %d" % SIDECAR_FORMAT)
+        if meta.get("file") != target.name or meta.get("source_sha256") != key:
+            return _close(fd, "its sidecar describes another library")
+        size, sha = meta.get("size"), meta.get("sha256")
+        if type(size) is not int or not isinstance(sha, str):
+            return _close(fd, "its sidecar has no size or hash")
+        if len(data) != size or st.st_size != size:
+            return _close(fd, f"the cached library is {len(data)} bytes, its sidecar "
+                              f"says {size}")
+        if hashlib.sha256(data).hexdigest() != sha:
+            return _close(fd, "the cached library's SHA-256 is not its sidecar's")
+        return fd, ""
+    except BaseException:
+        os.close(fd)
+        raise
+
+
+def _close(fd: int, why: str) -> tuple[None, str]:
+    os.close(fd)
+    return None, why
+
+
+def _build(target: Path, key: str) -> int:
+    """Compile the kernel into `target` and record its size and hash in the sidecar
+    (both files renamed into place whole, the library fsynced first, the folder after);
+    returns an open descriptor of the new library, which is what was hashed whatever
+    another builder renames over `target` later."""
     cc = _compiler()
     if cc is None:
         raise OSError("no C compiler (cc/gcc, or $CC) on PATH")
-    target.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=target.stem + "-", suffix=".so", dir=target.parent)
+    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
     os.close(fd)
     try:
         proc = subprocess.run([cc, *CFLAGS, "-o", tmp, str(_SOURCE)], capture_output=True,
                               text=True, timeout=120)
         if proc.returncode != 0:
             raise OSError(f"{Path(cc).name} failed: {proc.stderr.strip()[:400]}")
-        os.replace(tmp, target)
+        os.chmod(tmp, 0o755)       # the linker makes a new file: mode from the umask
+        fd, _ = cache.open_private(tmp)
+        try:
+            data = cache.read_fd(fd)
+            os.fsync(fd)
+            meta = {"format": SIDECAR_FORMAT, "file": target.name, "size": len(data),
+                    "sha256": hashlib.sha256(data).hexdigest(), "source_sha256": key,
+                    "cflags": CFLAGS, "compiler": cc, "version": VERSION}
+            os.replace(tmp, target)
+            cache.write_private(_sidecar(target),
+                                (json.dumps(meta, indent=1) + "\n").encode(), 0o644)
+        except BaseException:
+            os.close(fd)
+            raise
+        return fd
     finally:
         if os.path.exists(tmp):
             os.unlink(tmp)
+
+
+def _remove(*paths: Path) -> None:
+    for p in paths:
+        with contextlib.suppress(OSError):
+            os.unlink(p)
+
+
+def _dlopen(fd: int, target: Path):
+    """Load the verified library through its descriptor (/proc/self/fd/N on Linux: the
+    bytes loaded are the bytes hashed, whatever is renamed over the path meanwhile); the
+    descriptor stays open so that name stays this library's."""
+    proc = f"/proc/self/fd/{fd}"
+    try:
+        lib = ctypes.CDLL(proc if os.path.exists(proc) else str(target))
+    except BaseException:
+        os.close(fd)
+        raise
+    _fds.append(fd)
+    return lib
+
+
+def _open(folder: Path) -> tuple[object, Path, str]:
+    """(the CDLL, its path, a note) from the cache folder: a verified entry, else built
+    (under a lock, so concurrent builders wait for one another) after removing a damaged
+    one; a verified entry that dlopen still refuses is rebuilt once."""
+    key = _key()
+    target = folder / f"kernel-{key[:16]}.so"
+    fd, why = _verified(target, key)
+    if fd is not None:
+        try:
+            return _dlopen(fd, target), target, ""
+        except OSError as exc:
+            why = f"dlopen refused the cached library ({exc})"
+            _remove(target, _sidecar(target))
+    with cache.locked(folder / f".kernel-{key[:16]}.lock") as held:
+        fd, why2 = _verified(target, key)        # a concurrent builder may have made it
+        if fd is None:
+            if held:     # builders hold the lock: temporary files now are dead ones'
+                for p in folder.glob(f".{target.name}.*.tmp"):
+                    _remove(p)
+            if why2 != "not built yet":
+                why = why2
+                _remove(target, _sidecar(target))
+            try:
+                fd = _build(target, key)
+            except OSError as exc:
+                if why and why != "not built yet":
+                    raise OSError(f"{exc} (the cached kernel was damaged: {why})") from None
+                raise
+        note = "" if why in ("", "not built yet") else f"; rebuilt: {why}"
+        return _dlopen(fd, target), target, note
 
 
 def _declare(lib):
@@ -149,20 +277,12 @@ def load():
         _status = "disabled (MOUNTFMI_KERNEL=python)"
         return None
     try:
-        src = _SOURCE.read_bytes()
-        digest = hashlib.sha256(src + " ".join(CFLAGS).encode()).hexdigest()[:16]
-        target = _cache_dir() / f"kernel-{digest}.so"
-        if not target.exists():
-            _build(target)
-        try:
-            lib = ctypes.CDLL(str(target))
-        except OSError:      # a damaged cache entry: rebuild it once
-            _build(target)
-            lib = ctypes.CDLL(str(target))
-        _lib = _declare(lib)
-        if _lib.mf_kernel_version() != VERSION:
+        lib, target, note = _open(_cache_dir())
+        lib = _declare(lib)
+        if lib.mf_kernel_version() != VERSION:
             raise OSError("kernel version mismatch")
-        _status = f"compiled ({target})"
+        _lib = lib
+        _status = f"compiled ({target}{note})"
     except Exception as exc:  # noqa: BLE001 - any failure means the Python loop
         _lib = None
         _status = f"unavailable, Python loop used: {exc}"
