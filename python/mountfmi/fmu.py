@@ -6,6 +6,20 @@ entry escapes the extraction folder, the modelDescription is XSD-valid and of a
 supported FMI version, and the binary for this platform is there.  The master and the
 experiments only ever get an FMU through `open_fmu`.
 
+Loading is bounded: from the end record and central directory, before anything is
+extracted or read, the entry count, the total uncompressed size and the size of
+modelDescription.xml are checked against `Limits` (MAX_* below, or the
+MOUNTFMI_FMU_MAX_* environment variables); entry names are normalised first ('./',
+'//', '\\' -- so the entry checked is the entry extracted) and refused when absolute,
+with a drive letter or ':', '..', NUL, too long, duplicated once normalised, links or
+special files; only stored and deflate entries are accepted, none encrypted.  The
+extraction inflates each entry itself and counts the bytes it writes against the size
+the header declared and the FMU's budget, so a header that lies is caught where it lies.
+Every refusal, damaged or truncated archives included, is an FMUError naming the FMU
+(and the entry).  Each process extracts into its own $TMPDIR/mountfmi-fmus-*/ folder,
+locked while it lives and removed when it ends; those of killed processes are reclaimed
+by the next (see "extraction folders" below).
+
 Linearisation uses the FMU's own directional derivatives (ME interface), so any FMU
 with `providesDirectionalDerivative` gets an exact frequency response, closed form or not.
 
@@ -19,21 +33,31 @@ import atexit
 import ctypes
 import dataclasses
 import os
+import posixpath
+import re
 import shutil
+import socket
+import stat
+import struct
 import tempfile
+import threading
+import time
 import xml.etree.ElementTree as ET
 import zipfile
-from pathlib import Path, PurePosixPath
+import zlib
+from pathlib import Path
 
 import numpy as np
 
 import fmpy
-from fmpy import fmi2, fmi3
+from fmpy import fmi2, fmi3, model_description
 from fmpy.model_description import ModelDescription
 
 __all__ = ["FMUError", "LoadedFMU", "open_fmu", "Logger", "instantiate", "linearize",
            "Linearization", "PLATFORM", "PLATFORM3", "input_derivative_pairs", "FMI3Instance",
-           "provides_directional_derivatives", "initialize", "set_parameters"]
+           "provides_directional_derivatives", "initialize", "set_parameters", "Limits",
+           "remove_extractions", "reclaim_stale_extractions", "check_private_dir",
+           "scratch_dir", "normalise_entry_name"]
 
 PLATFORM = fmpy.platform  # e.g. "linux64" (FMI 2 binaries folder)
 PLATFORM3 = fmpy.platform_tuple  # e.g. "x86_64-linux" (FMI 3 binaries folder)
@@ -76,32 +100,525 @@ class LoadedFMU:
         raise FMUError(f"{self.path.name} has no variable {name!r}")
 
 
-_extract_root = None
+# ------------------------------------------------------------------ limits of a loadable FMU
+#
+# An FMU is refused, from its central directory and before anything is extracted or read,
+# when it exceeds one of these; each can be raised (or lowered) with the environment
+# variable next to it (a number of bytes or characters, optionally with a K, M or G suffix
+# for KiB, MiB, GiB).  The defaults are far above any real FMU (the shipped ones have 23-24
+# entries, under 1.1 MB uncompressed and modelDescriptions under 40 KB, for 5 platforms)
+# and far below what fills a disk or the memory.
+MAX_BYTES = 512 * 2**20              # MOUNTFMI_FMU_MAX_BYTES: total uncompressed size
+MAX_ENTRIES = 10_000                 # MOUNTFMI_FMU_MAX_ENTRIES: entries in the zip
+MAX_MODEL_DESCRIPTION_BYTES = 64 * 2**20  # MOUNTFMI_FMU_MAX_MD_BYTES: modelDescription.xml
+MAX_NAME_CHARS = 1024                # MOUNTFMI_FMU_MAX_NAME: an entry's normalised name
+NAME_COMPONENT_BYTES = 255           # one folder or file name (the file systems' NAME_MAX)
+CD_BYTES_PER_ENTRY = 4096            # central directory bytes read per allowed entry
+#: The zip compression methods an FMU may use: stored and deflate, the two that FMU
+#: exporters write and that every importer reads (minizip in the FMI Library, fmpy,
+#: tools' own unzippers).  bzip2 and lzma, which Python's zipfile would read, are refused
+#: all the same, as are deflate64, zstd, ... and encrypted entries.
+COMPRESSION_METHODS = {zipfile.ZIP_STORED: "stored", zipfile.ZIP_DEFLATED: "deflate"}
+_METHOD_NAMES = {1: "shrink", 6: "implode", 9: "deflate64", 12: "bzip2", 14: "lzma",
+                 93: "zstd", 95: "xz", 97: "wavpack", 98: "ppmd", 99: "AES encryption"}
+_ENV = {"max_bytes": ("MOUNTFMI_FMU_MAX_BYTES", "MAX_BYTES"),
+        "max_entries": ("MOUNTFMI_FMU_MAX_ENTRIES", "MAX_ENTRIES"),
+        "max_md_bytes": ("MOUNTFMI_FMU_MAX_MD_BYTES", "MAX_MODEL_DESCRIPTION_BYTES"),
+        "max_name": ("MOUNTFMI_FMU_MAX_NAME", "MAX_NAME_CHARS")}
+
+
+@dataclasses.dataclass(frozen=True)
+class Limits:
+    max_bytes: int
+    max_entries: int
+    max_md_bytes: int
+    max_name: int
+
+    @classmethod
+    def current(cls) -> "Limits":
+        """The module constants, overridden by the environment variables (read each time)."""
+        values = {}
+        for field, (var, const) in _ENV.items():
+            raw = os.environ.get(var, "").strip()
+            if not raw:
+                values[field] = int(globals()[const])
+                continue
+            m = re.fullmatch(r"(\d+)\s*([KMG]?)(?:i?B)?", raw, re.IGNORECASE)
+            if not m or int(m.group(1)) <= 0:
+                raise FMUError(f"{var}={raw!r} is not a positive whole number (of bytes or "
+                               f"characters, optionally with K, M or G); the default is "
+                               f"{globals()[const]}")
+            values[field] = int(m.group(1)) * 1024 ** " KMG".index((m.group(2) or " ").upper())
+        return cls(**values)
+
+
+def _size(n: int) -> str:
+    return f"{n} bytes" if n < 2**20 else f"{n / 2**20:.1f} MiB"
+
+
+# ---------------------------------------------------------------- extraction folders
+#
+# Each process extracts into its own $TMPDIR/mountfmi-fmus-XXXXXXXX/ folder.  The folder
+# holds a lock file, `.owner` (the process id and host), locked (flock) for as long as the
+# process lives; the folder is removed when the process ends normally -- atexit, and
+# multiprocessing's finalizers, which process-pool and Dask worker processes run although
+# they skip atexit -- and `remove_extractions()` removes it on request (the sweep's pool
+# workers call it before they leave because their parent died).  A process that was killed
+# leaves its folder behind with the lock released: the next process that extracts an FMU
+# removes every such folder of this user (`reclaim_stale_extractions`).
+
+ROOT_PREFIX = "mountfmi-fmus-"
+OWNER_FILE = ".owner"
+#: A folder without a lock file (left by an older version, or one being created) is only
+#: reclaimed when it has not changed for this long.
+STALE_UNLOCKED_AGE = 3600.0
+_DASK_PREFIX = "mountfmi-dask-fmus-"
+
+try:
+    import fcntl
+except ImportError:  # Windows: no reclaiming of other processes' folders
+    fcntl = None
+
+_root_lock = threading.RLock()
+_root: Path | None = None
+_root_pid: int | None = None
+_root_fd: int | None = None
+_registered_pid: int | None = None
+_closing_pid: int | None = None
+
+
+def check_private_dir(path: str | os.PathLike) -> str | None:
+    """None if `path` is a directory -- not a symbolic link, which is never followed
+    here -- that is ours alone (`cache.check_private`: our owner, not group- or
+    world-writable); else why not, in words."""
+    path = Path(path)
+    try:
+        st = os.lstat(path)
+    except FileNotFoundError:
+        return "does not exist"
+    except OSError as exc:
+        return f"cannot be examined ({exc.strerror})"
+    if stat.S_ISLNK(st.st_mode):
+        return "is a symbolic link"
+    if not stat.S_ISDIR(st.st_mode):
+        return "is not a directory"
+    if hasattr(os, "geteuid"):
+        from . import cache
+        try:
+            cache.check_private(path, st)
+        except cache.UnsafePathError as exc:
+            return exc.problem or str(exc)
+    return None
+
+
+def _pid_alive(pid: int) -> bool:
+    if pid <= 0:
+        return False
+    if os.name == "nt":
+        return True   # cannot tell safely (os.kill would terminate it): assume alive
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except OSError:
+        return True
+    try:  # a killed process its parent has not reaped yet is a zombie: gone all the same
+        with open(f"/proc/{pid}/stat", "rb") as fh:
+            state = fh.read().rpartition(b")")[2].split()[0]
+        return state not in (b"Z", b"X")
+    except (OSError, IndexError):
+        return True
+
+
+def _stale(folder: Path, st: os.stat_result) -> bool:
+    """Whether `folder` (a directory of this user) was left by a process that is gone."""
+    try:
+        fd = os.open(folder / OWNER_FILE, os.O_RDONLY | getattr(os, "O_NOFOLLOW", 0))
+    except FileNotFoundError:
+        return time.time() - st.st_mtime > STALE_UNLOCKED_AGE
+    except OSError:
+        return False
+    try:
+        if fcntl is None:
+            return False
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            return False   # locked: its process is alive
+        try:
+            fields = os.read(fd, 256).decode(errors="replace").split()
+        except OSError:
+            fields = []
+        if len(fields) < 2 or not fields[0].isdigit():
+            # being created (the lock file is written right after the folder) or damaged
+            return time.time() - st.st_mtime > STALE_UNLOCKED_AGE
+        if fields[1] != socket.gethostname():
+            return False   # another machine's folder on a shared $TMPDIR: its lock is not ours to judge
+        return not _pid_alive(int(fields[0]))
+    finally:
+        os.close(fd)
+
+
+def reclaim_stale_extractions(tmpdir: str | os.PathLike | None = None) -> list[Path]:
+    """Remove this user's extraction folders in `tmpdir` (default $TMPDIR) whose owning
+    process is gone (lock released and pid dead; or no lock file and older than
+    STALE_UNLOCKED_AGE), and Dask workers' half-written FMU folders older than that.
+    Returns the folders removed."""
+    tmp = Path(tmpdir) if tmpdir is not None else Path(tempfile.gettempdir())
+    removed = []
+    try:
+        entries = list(os.scandir(tmp))
+    except OSError:
+        return removed
+    for entry in entries:
+        name = entry.name
+        ours = name.startswith(ROOT_PREFIX)
+        partial = name.startswith(_DASK_PREFIX) and "." in name[len(_DASK_PREFIX):]
+        if not (ours or partial):
+            continue
+        folder = Path(entry.path)
+        if _root is not None and folder == _root:
+            continue
+        if check_private_dir(folder) is not None:
+            continue   # not a directory of ours: never touched
+        try:
+            st = os.lstat(folder)
+            stale = (_stale(folder, st) if ours
+                     else time.time() - st.st_mtime > STALE_UNLOCKED_AGE)
+        except OSError:
+            continue
+        if stale:
+            shutil.rmtree(folder, ignore_errors=True)
+            if not folder.exists():
+                removed.append(folder)
+    return removed
 
 
 def _extraction_root() -> Path:
-    global _extract_root
-    if _extract_root is None:
-        _extract_root = Path(tempfile.mkdtemp(prefix="mountfmi-fmus-"))
-        atexit.register(shutil.rmtree, _extract_root, True)
-    return _extract_root
+    """This process's extraction folder, created (and stale ones reclaimed) on first use;
+    a forked child gets its own."""
+    global _root, _root_pid, _root_fd
+    with _root_lock:
+        if _root is not None and _root_pid == os.getpid() and _root.is_dir():
+            return _root
+        if _closing_pid == os.getpid():
+            raise FMUError("this process is ending: no more FMUs are extracted")
+        if _root_pid != os.getpid():
+            _root, _root_fd = None, None   # the parent's: left to the parent
+        tmp = Path(tempfile.gettempdir())
+        reclaim_stale_extractions(tmp)
+        try:
+            root = Path(tempfile.mkdtemp(prefix=ROOT_PREFIX, dir=tmp))
+            fd = os.open(root / OWNER_FILE, os.O_RDWR | os.O_CREAT | os.O_EXCL
+                         | getattr(os, "O_NOFOLLOW", 0), 0o600)
+        except OSError as exc:
+            raise FMUError(f"cannot create a folder to extract FMUs in {tmp}: "
+                           f"{exc.strerror or exc}") from None
+        if fcntl is not None:
+            try:
+                fcntl.flock(fd, fcntl.LOCK_EX)
+            except OSError:
+                pass   # a file system without locks: the pid alone marks the owner
+        os.write(fd, f"{os.getpid()} {socket.gethostname()}\n".encode())
+        _root, _root_pid, _root_fd = root, os.getpid(), fd
+        global _registered_pid
+        if _registered_pid != os.getpid():
+            _registered_pid = os.getpid()
+            atexit.register(remove_extractions)
+            import multiprocessing.util
+            # run by multiprocessing's worker processes (process pools, Dask's nanny) when
+            # they end: they leave by os._exit, which skips atexit
+            multiprocessing.util.Finalize(None, remove_extractions, exitpriority=0)
+        return root
+
+
+def remove_extractions(final: bool = True) -> None:
+    """Remove this process's extraction folder (if it made one), and forget the FMUs
+    extracted there.  Safe to call more than once, from atexit, a finalizer or another
+    thread: it waits (a few seconds at most) for an extraction in progress, and when
+    `final` (the process is ending) later extractions in this process are refused, so
+    no new folder appears between this call and the exit."""
+    global _root, _root_fd, _closing_pid
+    locks = [lk for lk in (_cache_lock, _root_lock) if lk.acquire(timeout=5)]
+    try:
+        if final:
+            _closing_pid = os.getpid()
+        root, fd = _root, _root_fd
+        if root is None or _root_pid != os.getpid():
+            return
+        _root, _root_fd = None, None
+        for key in [k for k, v in _cache.items() if Path(v.unzipdir).parent == root]:
+            _cache.pop(key, None)
+        shutil.rmtree(root, ignore_errors=True)
+        if fd is not None:
+            try:
+                os.close(fd)
+            except OSError:
+                pass
+    finally:
+        for lk in reversed(locks):
+            lk.release()
+
+
+def scratch_dir(prefix: str) -> Path:
+    """A new private folder inside this process's extraction folder (removed with it)."""
+    return Path(tempfile.mkdtemp(prefix=prefix, dir=_extraction_root()))
 
 
 _cache: dict[tuple, LoadedFMU] = {}
+_cache_lock = threading.RLock()
 
 
-def _safe_members(z: zipfile.ZipFile, path: Path) -> list[str]:
-    names = z.namelist()
-    for n in names:
-        p = PurePosixPath(n)
-        if "\\" in n or n.startswith("/") or ":" in n or ".." in p.parts:
-            raise FMUError(f"{path.name}: archive entry {n!r} would escape the extraction "
-                           "folder; refusing to extract this FMU")
-    for info in z.infolist():
-        if (info.external_attr >> 16) & 0o170000 == 0o120000:
-            raise FMUError(f"{path.name}: archive entry {info.filename!r} is a symbolic link; "
-                           "refusing to extract this FMU")
-    return names
+# ----------------------------------------------------------------------- zip checking
+
+class _Refused(Exception):
+    """An entry name that cannot be extracted: the reason, in words."""
+
+
+def normalise_entry_name(raw: str, max_name: int = MAX_NAME_CHARS) -> str | None:
+    """The name an archive entry is extracted under: backslashes read as '/', empty and
+    '.' components dropped (so './modelDescription.xml' and 'binaries/linux64/./X.so'
+    are the names they would replace).  None for the archive's root folder ('./').
+    Raises _Refused for absolute names, drive letters or ':', '..', NUL characters,
+    over-long names or components."""
+    if "\0" in raw:
+        raise _Refused("contains a NUL character")
+    s = raw.replace("\\", "/")
+    if s.startswith("/"):
+        raise _Refused("is an absolute path and would escape the extraction folder")
+    if ":" in s:
+        raise _Refused("has a drive letter or ':' and could escape the extraction folder")
+    parts = [p for p in s.split("/") if p not in ("", ".")]
+    if ".." in parts:
+        raise _Refused("contains '..' and would escape the extraction folder")
+    if not parts:
+        if s.endswith("/") or s in ("", "."):
+            return None
+        raise _Refused("has an empty name")
+    for p in parts:
+        if len(p.encode("utf-8", "surrogateescape")) > NAME_COMPONENT_BYTES:
+            raise _Refused(f"has a file or folder name longer than {NAME_COMPONENT_BYTES} "
+                           "bytes")
+    norm = posixpath.normpath("/".join(parts))
+    if len(norm) > max_name:
+        raise _Refused(f"is {len(norm)} characters long, more than the limit of {max_name} "
+                       "(MOUNTFMI_FMU_MAX_NAME)")
+    return norm
+
+
+@dataclasses.dataclass
+class _Entry:
+    info: zipfile.ZipInfo
+    name: str          # normalised
+    is_dir: bool
+
+
+def _precheck_central_directory(fp, fname: str, limits: Limits) -> None:
+    """Entry count and central directory size from the end record, before zipfile parses
+    (and builds an object for) every record."""
+    try:
+        endrec = zipfile._EndRecData(fp)
+        i_total, i_size = zipfile._ECD_ENTRIES_TOTAL, zipfile._ECD_SIZE
+        i_offset, i_loc, i_sig = zipfile._ECD_OFFSET, zipfile._ECD_LOCATION, zipfile._ECD_SIGNATURE
+    except AttributeError:   # a zipfile without these internals: the checks after parsing remain
+        return
+    if not endrec:
+        raise FMUError(f"{fname} is not an FMU (not a zip archive, or a truncated one: no end "
+                       "of central directory record)")
+    total, size_cd = endrec[i_total], endrec[i_size]
+    if total > limits.max_entries:
+        raise FMUError(f"{fname} has {total} entries, more than the limit of "
+                       f"{limits.max_entries} (MOUNTFMI_FMU_MAX_ENTRIES); refusing to open it")
+    if size_cd > limits.max_entries * CD_BYTES_PER_ENTRY:
+        raise FMUError(f"{fname}: its central directory is {_size(size_cd)}, more than "
+                       f"{limits.max_entries} entries need; refusing to open it")
+    # count the records themselves (zipfile reads records until the directory's size, not
+    # the count the end record states)
+    concat = endrec[i_loc] - size_cd - endrec[i_offset]
+    if endrec[i_sig] == zipfile.stringEndArchive64:
+        concat -= zipfile.sizeEndCentDir64 + zipfile.sizeEndCentDir64Locator
+    start = endrec[i_offset] + concat
+    if start < 0:
+        raise FMUError(f"{fname} is a damaged zip archive (bad central directory offset)")
+    fp.seek(start)
+    data = fp.read(size_cd)
+    pos, n = 0, 0
+    while pos + 46 <= len(data):
+        if data[pos:pos + 4] != zipfile.stringCentralDir:
+            break
+        nlen, elen, clen = struct.unpack_from("<HHH", data, pos + 28)
+        pos += 46 + nlen + elen + clen
+        n += 1
+        if n > limits.max_entries:
+            raise FMUError(f"{fname} has more than {limits.max_entries} entries, the limit "
+                           "(MOUNTFMI_FMU_MAX_ENTRIES); refusing to open it")
+
+
+def _checked_entries(z: zipfile.ZipFile, fname: str, limits: Limits) -> dict[str, _Entry]:
+    """Every entry, normalised and checked; refusals name the FMU and the entry."""
+    infos = z.infolist()
+    if len(infos) > limits.max_entries:
+        raise FMUError(f"{fname} has {len(infos)} entries, more than the limit of "
+                       f"{limits.max_entries} (MOUNTFMI_FMU_MAX_ENTRIES); refusing to open it")
+    entries: dict[str, _Entry] = {}
+    first: dict[str, str] = {}
+    total = 0
+    for info in infos:
+        raw = info.orig_filename
+
+        def refuse(reason, raw=raw):
+            raise FMUError(f"{fname}: archive entry {raw!r} {reason}; refusing to extract "
+                           "this FMU")
+        try:
+            norm = normalise_entry_name(raw, limits.max_name)
+        except _Refused as why:
+            refuse(str(why))
+        kind = (info.external_attr >> 16) & 0o170000
+        if kind == stat.S_IFLNK:
+            refuse("is a symbolic link")
+        if kind in (stat.S_IFIFO, stat.S_IFCHR, stat.S_IFBLK, stat.S_IFSOCK):
+            refuse("is a device, pipe or socket, not a file")
+        if info.flag_bits & 0x1 or info.flag_bits & 0x40 or info.compress_type == 99:
+            refuse("is encrypted (FMUs cannot be)")
+        if info.compress_type not in COMPRESSION_METHODS:
+            m = info.compress_type
+            refuse(f"uses compression method {m} ({_METHOD_NAMES.get(m, 'unknown')}); FMUs "
+                   "may use only stored (0) or deflate (8)")
+        is_dir = raw.replace("\\", "/").endswith("/")
+        if norm is None:
+            if info.file_size:
+                refuse("is the archive's root folder but has content")
+            continue
+        if is_dir and info.file_size:
+            refuse("is a folder but has content")
+        if norm in first:
+            raise FMUError(f"{fname}: archive entries {first[norm]!r} and {raw!r} are the same "
+                           f"file {norm!r} once normalised; refusing to extract this FMU")
+        first[norm] = raw
+        if info.file_size > limits.max_bytes:
+            refuse(f"is {_size(info.file_size)} uncompressed, more than the limit of "
+                   f"{_size(limits.max_bytes)} (MOUNTFMI_FMU_MAX_BYTES)")
+        total += info.file_size
+        entries[norm] = _Entry(info, norm, is_dir)
+    if total > limits.max_bytes:
+        raise FMUError(f"{fname} is {_size(total)} uncompressed, more than the limit of "
+                       f"{_size(limits.max_bytes)} (MOUNTFMI_FMU_MAX_BYTES); refusing to "
+                       "extract it")
+    files = {n for n, e in entries.items() if not e.is_dir}
+    for n in files:
+        parent = n.rpartition("/")[0]
+        while parent:
+            if parent in files:
+                raise FMUError(f"{fname}: archive entry {first[parent]!r} is a file and also "
+                               f"the folder of {first[n]!r}; refusing to extract this FMU")
+            parent = parent.rpartition("/")[0]
+    md = entries.get("modelDescription.xml")
+    if md is None or md.is_dir:
+        raise FMUError(f"{fname} has no modelDescription.xml")
+    if md.info.file_size > limits.max_md_bytes:
+        raise FMUError(f"{fname}: modelDescription.xml is {_size(md.info.file_size)}, more "
+                       f"than the limit of {_size(limits.max_md_bytes)} "
+                       "(MOUNTFMI_FMU_MAX_MD_BYTES); refusing to read it")
+    return entries
+
+
+_CHUNK = 1 << 20
+
+
+class _Budget:
+    """Bytes still allowed to be written for this FMU (the total limit)."""
+
+    def __init__(self, limit: int):
+        self.limit, self.left = limit, limit
+
+
+def _extract_entry(fp, entry: _Entry, dest: Path, fname: str, budget: _Budget) -> None:
+    """Write one entry under dest, decompressing it ourselves: the bytes written are
+    counted against the entry's declared size and the FMU's budget, the stream must end
+    exactly there with the declared CRC, so a lying header gets no further than its lie."""
+    info, target = entry.info, dest.joinpath(*entry.name.split("/"))
+
+    def damaged(why):
+        raise FMUError(f"{fname} is a damaged zip archive: entry {info.orig_filename!r} "
+                       f"{why}")
+    if entry.is_dir:
+        target.mkdir(parents=True, exist_ok=True)
+        return
+    target.parent.mkdir(parents=True, exist_ok=True)
+    fp.seek(info.header_offset)
+    head = fp.read(zipfile.sizeFileHeader)
+    if len(head) != zipfile.sizeFileHeader or head[:4] != zipfile.stringFileHeader:
+        damaged("has no local header where the central directory says")
+    flags, = struct.unpack_from("<H", head, 6)
+    nlen, elen = struct.unpack_from("<HH", head, 26)
+    if flags & 0x1:
+        raise FMUError(f"{fname}: archive entry {info.orig_filename!r} is encrypted (FMUs "
+                       "cannot be); refusing to extract this FMU")
+    local_name = fp.read(nlen)
+    encoding = "utf-8" if info.flag_bits & 0x800 else "cp437"   # as zipfile reads it
+    if local_name.decode(encoding, errors="replace") != info.orig_filename:
+        damaged(f"has another name in its local header ({local_name[:80]!r})")
+    fp.seek(elen, os.SEEK_CUR)
+    left_in = info.compress_size
+    written, crc = 0, 0
+    inflate = zlib.decompressobj(-15) if info.compress_type == zipfile.ZIP_DEFLATED else None
+    if inflate is None and info.compress_size != info.file_size:
+        damaged("is stored with a compressed size different from its size")
+    with open(target, "xb") as out:
+        def emit(data):
+            nonlocal written, crc
+            if not data:
+                return
+            written += len(data)
+            budget.left -= len(data)
+            if written > info.file_size:
+                raise FMUError(f"{fname}: archive entry {info.orig_filename!r} inflates to "
+                               f"more than the {_size(info.file_size)} its header declares; "
+                               "refusing to extract this FMU")
+            if budget.left < 0:
+                raise FMUError(f"{fname} inflates to more than the limit of "
+                               f"{_size(budget.limit)} (MOUNTFMI_FMU_MAX_BYTES); refusing "
+                               "to extract it")
+            crc = zlib.crc32(data, crc)
+            out.write(data)
+        while left_in > 0:
+            chunk = fp.read(min(left_in, _CHUNK))
+            if not chunk:
+                damaged("is cut short (the file is truncated)")
+            left_in -= len(chunk)
+            if inflate is None:
+                emit(chunk)
+                continue
+            while chunk:
+                try:
+                    emit(inflate.decompress(chunk, _CHUNK))
+                except zlib.error as exc:
+                    damaged(f"does not inflate ({exc})")
+                chunk = inflate.unconsumed_tail
+            while not inflate.eof:   # drain what the last input left in zlib
+                data = inflate.decompress(b"", _CHUNK)
+                if not data:
+                    break
+                emit(data)
+        if inflate is not None and not inflate.eof:
+            damaged("ends before its deflate stream does")
+    if written != info.file_size:
+        damaged(f"holds {written} bytes, not the {info.file_size} its header declares")
+    if crc != info.CRC:
+        damaged("has a bad CRC-32")
+
+
+def _extract(fp, entries, dest: Path, fname: str, budget: _Budget) -> None:
+    for e in entries:
+        try:
+            _extract_entry(fp, e, dest, fname, budget)
+        except FileExistsError:
+            raise FMUError(f"{fname}: archive entry {e.info.orig_filename!r} collides with "
+                           "another entry on this file system (names differing only in "
+                           "case?); refusing to extract this FMU") from None
+        except OSError as exc:
+            raise FMUError(f"{fname}: cannot extract {e.info.orig_filename!r} to {dest}: "
+                           f"{exc.strerror or exc}") from None
 
 
 def input_derivative_pairs(md_xml: bytes, md: ModelDescription) -> dict[str, str]:
@@ -136,51 +653,101 @@ def open_fmu(path: str | os.PathLike, need: str = "cs") -> LoadedFMU:
     """Check and extract an FMU (cached by path, size and mtime).
 
     `need` is "cs", "me" or "any": the interface the caller will instantiate.
+    Every refusal is an FMUError naming the FMU (and the archive entry, where one is at
+    fault): limits (see `Limits`), names, links, compression, encryption, damage, the
+    modelDescription and the binary for this platform are all checked before any native
+    code could be loaded.
     """
     path = Path(path)
     if not path.exists():
         raise FMUError(f"FMU not found: {path}")
     if not path.is_file():
         raise FMUError(f"{path} is not a file")
-    st = path.stat()
-    key = (str(path.resolve()), st.st_size, st.st_mtime_ns, need)
-    if key in _cache:
-        return _cache[key]
-    if not zipfile.is_zipfile(path):
-        raise FMUError(f"{path.name} is not an FMU (not a zip archive)")
+    limits = Limits.current()
     try:
-        with zipfile.ZipFile(path) as z:
-            names = _safe_members(z, path)
-            if "modelDescription.xml" not in names:
-                raise FMUError(f"{path.name} has no modelDescription.xml")
-            md_xml = z.read("modelDescription.xml")
+        st = path.stat()
+        key = (str(path.resolve()), st.st_size, st.st_mtime_ns, need, limits)
+    except OSError as exc:
+        raise FMUError(f"{path.name}: cannot read it: {exc.strerror or exc}") from None
+    with _cache_lock:
+        hit = _cache.get(key)
+        if hit is not None and Path(hit.unzipdir, "modelDescription.xml").is_file():
+            return hit
+        loaded = _open_uncached(path, need, limits)
+        _cache[key] = loaded
+        return loaded
+
+
+def _open_uncached(path: Path, need: str, limits: Limits) -> LoadedFMU:
+    fname = path.name
+    try:
+        fp = open(path, "rb")
+    except OSError as exc:
+        raise FMUError(f"{fname}: cannot read it: {exc.strerror or exc}") from None
+    dest = None
+    try:
+        with fp:
             try:
-                md = fmpy.read_model_description(path, validate=True)
-            except Exception as exc:
-                raise FMUError(f"{path.name}: invalid modelDescription.xml: "
-                               f"{str(exc).splitlines()[0]}") from None
+                _precheck_central_directory(fp, fname, limits)
+                fp.seek(0)
+                z = zipfile.ZipFile(fp)
+            except FMUError:
+                raise
+            except zipfile.BadZipFile as exc:
+                if not zipfile.is_zipfile(path):
+                    raise FMUError(f"{fname} is not an FMU (not a zip archive, or a "
+                                   "truncated one)") from None
+                raise FMUError(f"{fname} is a damaged zip archive: {exc}") from None
+            except Exception as exc:  # noqa: BLE001 - zipfile raises many kinds on damage
+                raise FMUError(f"{fname} is a damaged zip archive: "
+                               f"{type(exc).__name__}: {exc}") from None
+            entries = _checked_entries(z, fname, limits)
+            budget = _Budget(limits.max_bytes)
+            dest = Path(tempfile.mkdtemp(prefix=_safe_stem(path) + "-", dir=_extraction_root()))
+            # the modelDescription first: validated before anything else is written
+            _extract(fp, [entries["modelDescription.xml"]], dest, fname, budget)
+            md_xml = (dest / "modelDescription.xml").read_bytes()
+            try:
+                md = fmpy.read_model_description(str(dest), validate=True)
+            except Exception as exc:  # noqa: BLE001 - fmpy/lxml raise many kinds
+                first = (str(exc).splitlines() or [type(exc).__name__])[0]
+                raise FMUError(f"{fname}: invalid modelDescription.xml: {first}") from None
             if md.fmiVersion not in ("2.0", "3.0"):
-                raise FMUError(f"{path.name}: FMI version {md.fmiVersion} is not supported "
+                raise FMUError(f"{fname}: FMI version {md.fmiVersion} is not supported "
                                "(2.0 and 3.0 are)")
             kinds = {"cs": [md.coSimulation], "me": [md.modelExchange],
                      "any": [md.coSimulation, md.modelExchange]}[need]
             kinds = [k for k in kinds if k is not None]
             if not kinds:
-                raise FMUError(f"{path.name} does not provide "
+                raise FMUError(f"{fname} does not provide "
                                f"{'Co-Simulation' if need == 'cs' else 'Model Exchange'}")
             platform = PLATFORM if md.fmiVersion == "2.0" else PLATFORM3
             for k in kinds:
                 binary = f"binaries/{platform}/{k.modelIdentifier}{_SHLIB}"
-                if binary not in names:
-                    raise FMUError(f"{path.name} has no binary for this platform ({binary})")
-            dest = Path(tempfile.mkdtemp(prefix=path.stem + "-", dir=_extraction_root()))
-            z.extractall(dest)
-    except zipfile.BadZipFile as exc:
-        raise FMUError(f"{path.name} is a damaged zip archive: {exc}") from None
+                e = entries.get(binary)
+                if e is None or e.is_dir:
+                    raise FMUError(f"{fname} has no binary for this platform ({binary})")
+            _extract(fp, [e for n, e in entries.items() if n != "modelDescription.xml"],
+                     dest, fname, budget)
+            if md.fmiVersion == "3.0" and (dest / "sources" / "buildDescription.xml").is_file():
+                try:
+                    md.buildConfigurations = model_description.read_build_description(
+                        str(dest), validate=True)
+                except Exception as exc:  # noqa: BLE001
+                    first = (str(exc).splitlines() or [type(exc).__name__])[0]
+                    raise FMUError(f"{fname}: invalid sources/buildDescription.xml: "
+                                   f"{first}") from None
+    except BaseException:
+        if dest is not None:
+            shutil.rmtree(dest, ignore_errors=True)
+        raise
     vr = {v.name: v.valueReference for v in md.modelVariables}
-    loaded = LoadedFMU(path, dest, md, vr, input_derivative_pairs(md_xml, md))
-    _cache[key] = loaded
-    return loaded
+    return LoadedFMU(path, dest, md, vr, input_derivative_pairs(md_xml, md))
+
+
+def _safe_stem(path: Path) -> str:
+    stem = re.sub(r"[^A-Za-z0-9_.+-]", "_", path.stem)[:64]
+    return stem or "fmu"
 
 
 class Logger:

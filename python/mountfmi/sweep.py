@@ -37,7 +37,12 @@ spawned elsewhere (see _mp_context; the worker function is a module-level functi
 this module, so both work). "dask" submits the same tasks to a
 distributed scheduler; the FMUs are sent once to every worker (`Client.scatter`,
 broadcast) as bytes and written there, once per machine, into
-$TMPDIR/mountfmi-dask-fmus-<sha256 prefix>/ (kept for later sweeps with the same FMUs).
+$TMPDIR/mountfmi-dask-fmus-<sha256 prefix>/ (kept for later sweeps with the same FMUs; a
+worker reuses that folder only if it is ours alone and every FMU in it has the SHA-256
+of the FMU sent -- see `cache.publish_tree` --, else it replaces it, or, when the folder
+is somebody else's, uses a private copy removed when the worker ends).
+Every worker -- pool or Dask -- extracts the FMUs into its own
+$TMPDIR/mountfmi-fmus-*/, removed when the worker ends (see mountfmi.fmu).
 Workers import mountfmi by name; where they cannot, the package (pure Python) is sent
 as a zip with `Client.upload_file`. Results are identical to a serial run: every task
 is computed independently and the table is assembled in task order.
@@ -65,6 +70,7 @@ from typing import Any, Iterable, Mapping, Optional, Sequence, Union
 import numpy as np
 
 from . import closedform as cf
+from . import parameters
 from . import report
 
 __all__ = ["DEFAULT_METHOD", "DEFAULT_ASSEMBLY", "DEFAULT_FREQ", "Task", "SweepSpec",
@@ -300,11 +306,9 @@ class SweepSpec:
         both = set(self.fixed) & set(self.varied)
         if both:
             raise ValueError(f"parameter {sorted(both)[0]!r} is both fixed and varied")
-        for name in list(self.fixed) + list(self.varied):
-            for m in mounts:
-                if name not in cf.parameters_of(m):
-                    raise ValueError(f"parameter {name!r} is not used by the {m} mount "
-                                     f"(it takes {', '.join(cf.parameters_of(m))})")
+        given = {**self.fixed, **{n: list(v) for n, v in self.varied.items()}}
+        for m in mounts:
+            parameters.check(m, given, models=cf.MOUNTS, defaults=False, arrays=True)
         for name, vals in self.varied.items():
             if len(list(vals)) == 0:
                 raise ValueError(f"no values for {name!r}")
@@ -380,6 +384,9 @@ def _watch_parent(parent_pid: int, period: float = 0.5) -> None:
     while True:
         time.sleep(period)
         if os.getppid() != parent_pid:  # parent gone (killed, os._exit): do not linger
+            fmu_mod = sys.modules.get(__package__ + ".fmu")
+            if fmu_mod is not None:  # os._exit skips the cleanup of the extraction folder
+                fmu_mod.remove_extractions()
             os._exit(1)
 
 
@@ -415,36 +422,49 @@ _fmu_dirs: dict = {}
 _fmu_lock = threading.Lock()
 
 
+def _bundle_digest(blobs: Mapping[str, bytes]) -> str:
+    h = hashlib.sha256()
+    for n in sorted(blobs):
+        h.update(n.encode() + b"\0" + hashlib.sha256(blobs[n]).digest())
+    return h.hexdigest()
+
+
 def _fmu_bundle(fmu_dir: Path, names: Iterable[str]) -> tuple:
     blobs = {n: (fmu_dir / n).read_bytes() for n in sorted(set(names))}
-    h = hashlib.sha256()
-    for n, b in blobs.items():
-        h.update(n.encode() + b"\0" + hashlib.sha256(b).digest())
-    return h.hexdigest(), blobs
+    return _bundle_digest(blobs), blobs
 
 
 def _materialize_fmus(digest: str, blobs: Mapping[str, bytes]) -> str:
-    """On a worker: the FMUs as files, extracted once per machine into a temp folder
-    named by the bundle's hash (complete folders appear by an atomic rename)."""
+    """On a worker: the FMUs as files in $TMPDIR/mountfmi-dask-fmus-<digest prefix>/,
+    shared by this user's workers on the machine (`cache.publish_tree`: reused only if it
+    is ours alone and every file has the SHA-256 of the FMU sent and nothing else is
+    there; ours but wrong, it is replaced; written whole into a private folder and renamed
+    into place).  When it is somebody else's, a private copy, moved into this worker's
+    extraction folder so that it goes when the worker does (`fmu.scratch_dir`)."""
+    from . import cache
+    from . import fmu as fmu_mod
     with _fmu_lock:
-        if digest in _fmu_dirs and Path(_fmu_dirs[digest], ".complete").exists():
-            return _fmu_dirs[digest]
+        known = _fmu_dirs.get(digest)
+        if known is not None and Path(known).is_dir():
+            return known
+        if _bundle_digest(blobs) != digest:
+            raise SweepError("the FMU bundle sent does not match its digest")
         root = Path(tempfile.gettempdir()) / f"mountfmi-dask-fmus-{digest[:16]}"
-        if not (root / ".complete").exists():
-            tmp = Path(tempfile.mkdtemp(prefix=root.name + ".", dir=root.parent))
-            for n, b in blobs.items():
-                (tmp / n).parent.mkdir(parents=True, exist_ok=True)
-                (tmp / n).write_bytes(b)
-            (tmp / ".complete").write_text(digest)
+        try:
+            got = cache.publish_tree(root, blobs, marker=".complete")
+        except ValueError as exc:
+            raise SweepError(f"refusing the FMU bundle: {exc}") from None
+        except OSError as exc:
+            raise SweepError(f"cannot write the FMUs to {root}: {exc}") from None
+        if Path(got) != root:   # a private copy (the shared one is not ours): ours to remove
+            private = fmu_mod.scratch_dir("dask-fmus-") / "fmus"
             try:
-                os.rename(tmp, root)
-            except OSError:  # another worker on this machine was first
-                import shutil
-                shutil.rmtree(tmp, ignore_errors=True)
-        if (root / ".complete").read_text() != digest:
-            raise SweepError(f"FMU folder {root} holds another bundle")
-        _fmu_dirs[digest] = str(root)
-        return str(root)
+                os.rename(got, private)
+                got = private
+            except OSError:
+                pass
+        _fmu_dirs[digest] = str(got)
+        return str(got)
 
 
 def _dask_task(task_dict: Mapping, digest: str, blobs: Mapping[str, bytes]) -> dict:
