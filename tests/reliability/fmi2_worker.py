@@ -27,7 +27,7 @@ import sys
 
 from fuzz_common import (ALLOWED_STATUS, ME_ARRAY_CALLS, STATE_CALLS, BaseRunner,  # noqa: F401
                          Seq, arr, check, expand, free_states, main, me_array_call,
-                         state_call)
+                         sliver_call, state_call)
 
 OK, WARNING, DISCARD, ERROR, FATAL, PENDING = range(6)
 # Calls that the runtime README documents as working in the Error state.
@@ -182,6 +182,11 @@ class Runner(BaseRunner):
                     st = lib.fmi2DoStep(c, t, a[1], a[2])
                     if st in (OK, WARNING):
                         q.t_cur = t + a[1]
+                elif name == "sliver":
+                    st = sliver_call(lambda c_, t, h: lib.fmi2DoStep(c_, t, h, 1), self.f, c,
+                                     a, q, i, violations,
+                                     lambda n, s_: check(i, n, s_, [], q, ALLOWED_IN_ERROR,
+                                                         violations, 2))
                 elif name == "set_input_derivatives":
                     vrs = [self.vr(v) for v, _, _ in a]
                     st = lib.fmi2SetRealInputDerivatives(

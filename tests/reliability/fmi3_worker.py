@@ -15,7 +15,8 @@ import math
 import sys
 
 from fuzz_common import (ME_ARRAY_CALLS, STATE_CALLS, BaseRunner, Seq, arr,  # noqa: F401
-                         check, expand, free_states, main, me_array_call, state_call)
+                         check, expand, free_states, main, me_array_call, sliver_call,
+                         state_call)
 
 OK, WARNING, DISCARD, ERROR, FATAL = range(5)
 # fmi3.c: the masks M_ANY_BUT_FATAL, M_LIFECYCLE, M_GET, M_ME_GET, M_NOMINALS, M_COUNTS and
@@ -191,6 +192,13 @@ class Runner(BaseRunner):
                     if st in (OK, WARNING):
                         q.t_cur = t + a[1]
                         finite.append([dnext.value])
+                elif name == "sliver":
+                    def do_step(c_, t, h):
+                        return lib.fmi3DoStep(c_, t, h, True, C.byref(b[0]), C.byref(b[1]),
+                                              C.byref(b[2]), C.byref(dnext))
+                    st = sliver_call(do_step, self.f, c, a, q, i, violations,
+                                     lambda n, s_: check(i, n, s_, [], q, ALLOWED_IN_ERROR,
+                                                         violations, 3))
                 elif name == "get_output_derivatives":
                     vrs = [self.vr(v) for v, _ in a]
                     out = (C.c_double * max(len(vrs), 1))()

@@ -1,11 +1,14 @@
 """Extracting the checked-in FMUs once and reading what the reliability tests need."""
 
+import os
 import pathlib
 import xml.etree.ElementTree as ET
 import zipfile
 
 REPO = pathlib.Path(__file__).resolve().parents[2]
-FMU_DIR = REPO / "fmus"
+#: The FMUs under test: the checked-in ones, or MOUNTFMI_FUZZ_FMU_DIR (a folder made by
+#: `python -m mountfmi build ... --platforms host --out DIR`, to fuzz another runtime)
+FMU_DIR = pathlib.Path(os.environ.get("MOUNTFMI_FUZZ_FMU_DIR") or REPO / "fmus")
 FMI2_FMUS = sorted(p.stem for p in FMU_DIR.glob("*.fmu"))
 FMI3_FMUS = sorted(p.stem for p in (FMU_DIR / "fmi3").glob("*.fmu"))
 

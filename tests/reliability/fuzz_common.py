@@ -98,6 +98,54 @@ def state_call(f, c, name, a, s, i, violations):
     return st
 
 
+def sliver_call(do_step, f, c, a, s, i, violations, check_sub):
+    """["sliver", [rel, h]]: a legal communication step of rel * max(1, |t|) (rel from
+    1e-300 to 1e-13: the float-rounding remainder an importer's time arithmetic leaves,
+    e.g. 1.1e-16 at t = 0.3), then an ordinary step h (1e-3 .. 0.05) from there.
+
+    The oracle is differential, so that it holds whatever the sequence did before: from
+    an FMU state taken first, the ordinary step h is tried without the sliver and the
+    state restored; if that step succeeds (status OK), the sliver must succeed and the
+    same step after it must too -- a legal sliver never makes a later step fail.
+    do_step(c, t, h) calls the version's DoStep; check_sub(name, status) applies the
+    per-call oracle to each call made.  Returns the status of the last call."""
+    rel, h = a
+    t = s.t_cur
+    sliver = rel * max(1.0, abs(t)) if math.isfinite(t) else math.nan
+    probe = None
+    if not s.errored and math.isfinite(t) and 0 < sliver < 1e-12 * max(1.0, abs(t)):
+        p = C.c_void_p()
+        st = f["get"](c, C.byref(p))
+        check_sub("get_fmustate", st)
+        if st == OK and p.value:
+            probe = do_step(c, t, h)
+            check_sub("do_step", probe)
+            st = f["set"](c, p)
+            check_sub("set_fmustate", st)
+            f["free"](c, C.byref(p))
+            if st != OK:
+                return st
+            s.errored, s.t_cur = False, t
+    st = do_step(c, t, sliver)
+    check_sub("do_step", st)
+    if st not in (OK, WARNING):
+        if probe == OK:
+            violations.append([i, "sliver", "a legal sliver step of %r at t=%r refused "
+                               "(status %d) where doStep(%r) from the same state succeeded"
+                               % (sliver, t, st, h)])
+        return st
+    s.t_cur = t + sliver
+    st = do_step(c, s.t_cur, h)
+    check_sub("do_step", st)
+    if st in (OK, WARNING):
+        s.t_cur += h
+    if probe == OK and st != OK:
+        violations.append([i, "sliver", "doStep(%r, %r) refused (status %d) after a legal "
+                           "sliver step of %r at t=%r; without the sliver, from the same "
+                           "state, it succeeded" % (t + sliver, h, st, sliver, t)])
+    return st
+
+
 def free_states(f, c, s):
     for p, _, _ in list(s.snaps.values()):
         q = C.c_void_p(p)

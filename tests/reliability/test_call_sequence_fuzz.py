@@ -4,7 +4,10 @@ Hypothesis (derandomized: the same sequences on every run) generates FMU-indepen
 sequences of calls with random arguments: valid and invalid value references, NaN/Inf/
 huge values, negative/zero/NaN steps, wrong communication points, calls in the wrong
 state, FMU state get/set/serialize (also corrupted), directional derivatives, input
-derivatives of order -1..5, status queries, reset, terminate.  The sequences are written
+derivatives of order -1..5, status queries, reset, terminate, and legal "sliver"
+communication steps (1e-300 .. 1e-13 * max(1, |t|), the float-rounding remainders of an
+importer's time arithmetic) after which an ordinary doStep must succeed whenever it
+succeeds from the same state without the sliver (fuzz_common.sliver_call).  The sequences are written
 as one JSON batch per FMU and executed by `fmi2_worker.py` in a subprocess, so a crash is
 a non-zero exit / signal and a hang is a timeout, both pointing at the offending
 sequence (saved as a one-sequence reproducer batch).
@@ -50,6 +53,15 @@ step = st.one_of(st.floats(1e-4, 0.1), st.sampled_from([0.0, -0.01, -1e300, math
                                                         1e300, 1e-300, 5e-324, 10.0, 1e3]),
                  st.floats(-1.0, 1.0))
 when = st.one_of(st.none(), st.none(), st.none(), real)   # None = the current time
+#: a legal sliver of a communication step, relative to max(1, |t|): 1e-300 .. 1e-13,
+#: log-uniform, and the remainders importers really make (1.1e-16 at t = 0.3 ...); then an
+#: ordinary step (fuzz_common.sliver_call)
+sliver_rel = st.one_of(
+    st.sampled_from([1.1e-16, 5.551115123125783e-17, 2.220446049250313e-16, 4.4e-16, 1e-15,
+                     9.9e-15, 1e-14, 1e-13, 1e-300]),
+    st.builds(lambda m, e: min(m * 10.0 ** e, 1e-13), st.floats(1.0, 9.99),
+              st.integers(-300, -14)))
+SLIVER = st.tuples(st.just("sliver"), st.tuples(sliver_rel, st.floats(1e-3, 0.05)))
 slot = st.sampled_from([0, 0, 0, 1, 2])
 cats = st.lists(st.sampled_from(["logEvents", "logStatusWarning", "logStatusError", "logAll",
                                  "bogus", ""]), max_size=3)
@@ -106,6 +118,7 @@ CS_ONLY = [
     st.tuples(st.just("get_output_derivatives"),
               st.lists(st.tuples(vr, st.integers(-1, 5)), max_size=3)),
     st.tuples(st.just("cancel_step"), st.just([])),
+    SLIVER,
     st.tuples(st.sampled_from(["get_status", "get_real_status", "get_integer_status",
                                "get_boolean_status", "get_string_status"]),
               st.tuples(status_kind)),
@@ -141,6 +154,7 @@ ROUNDTRIP = st.tuples(st.just("roundtrip"),
 SANE_COMMON += [ROUNDTRIP] * 2
 SANE_CS = [
     st.tuples(st.just("do_step"), st.tuples(st.none(), st.floats(1e-3, 0.05), st.just(1))),
+    SLIVER,
     st.tuples(st.just("set_input_derivatives"),
               st.lists(st.tuples(good_vr("i"), st.integers(1, 3), small), min_size=1,
                        max_size=2)),
@@ -251,7 +265,8 @@ def fmus(tmp_path_factory):
 def test_random_call_sequences_never_crash_hang_or_misbehave(fmus, tmp_path):
     cs = generate(1, N_CS)
     me = generate(0, N_ME)
-    jobs = [(fmus[n], cs, "cs") for n in fmus] + [(fmus[n], me, "me") for n in ME_SUBSET]
+    me_fmus = [n for n in ME_SUBSET if n in fmus]   # all of them, but for MOUNTFMI_FUZZ_FMU_DIR
+    jobs = [(fmus[n], cs, "cs") for n in fmus] + [(fmus[n], me, "me") for n in me_fmus]
     with ThreadPoolExecutor(max_workers=2) as ex:
         results = list(ex.map(lambda j: run_batch(j[0], j[1], str(tmp_path), j[2]), jobs))
     problems = [p for ps, _ in results for p in ps]
@@ -266,4 +281,7 @@ def test_random_call_sequences_never_crash_hang_or_misbehave(fmus, tmp_path):
     for name in sorted(total):
         print("  %-26s %s" % (name, total[name]))
     assert not problems, "\n\n".join(problems[:20]) + "\n(%d problems)" % len(problems)
-    assert executed >= 10000
+    assert executed >= min(10000, len(cs) * len(fmus) + len(me) * len(me_fmus))
+    # legal slivers followed by a step that succeeded: the oracle was in play (measured
+    # with the defaults: about 29 a FMU)
+    assert total["sliver"][0] >= 20 * len(fmus), total["sliver"]

@@ -3,7 +3,8 @@ subprocesses: the FMI 3 sibling of test_call_sequence_fuzz.py, with the same kin
 arguments (invalid value references, NaN/Inf/huge values, bad steps and communication
 points, calls in the wrong state, corrupted serialized states) plus what FMI 3 adds:
 nValues that do not match, adjoint derivatives, Step/Event/Configuration Mode calls,
-the counts, the Int32/Boolean/String/Binary accessors on Float64-only models.
+the counts, the Int32/Boolean/String/Binary accessors on Float64-only models; legal sliver
+steps as in the FMI 2 fuzzer (an ordinary fmi3DoStep after one must succeed).
 
 Reproduce a finding:  python tests/reliability/fmi3_worker.py <repro.json> /tmp/out.json
 """
@@ -15,9 +16,10 @@ import pytest
 from hypothesis import strategies as st
 
 import fmu_info
-from test_call_sequence_fuzz import (ME_ARRAYS, ROUNDTRIP, SANE_ME, STATE_WILD, cats, generate,
-                                     good_vr, make_sequence, positive, real, run_batch, slot,
-                                     small, step, value_for_set, vr, vr_list, when)
+from test_call_sequence_fuzz import (ME_ARRAYS, ROUNDTRIP, SANE_ME, SLIVER, STATE_WILD, cats,
+                                     generate, good_vr, make_sequence, positive, real,
+                                     run_batch, slot, small, step, value_for_set, vr, vr_list,
+                                     when)
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 WORKER = os.path.join(HERE, "fmi3_worker.py")
@@ -60,6 +62,7 @@ CS_ONLY = [
     st.tuples(st.just("get_output_derivatives"),
               st.lists(st.tuples(vr, st.integers(-1, 5)), max_size=3)),
     st.tuples(st.just("enter_step_mode"), st.just([])),
+    SLIVER,
 ]
 ME_ONLY = [
     st.tuples(st.just("enter_ct_mode"), st.just([])),
@@ -84,6 +87,7 @@ SANE_COMMON = [
 SANE_COMMON += [ROUNDTRIP] * 2
 SANE_CS = [
     st.tuples(st.just("do_step"), st.tuples(st.none(), st.floats(1e-3, 0.05), st.just(1))),
+    SLIVER,
     st.tuples(st.just("get_output_derivatives"),
               st.lists(st.tuples(good_vr("o"), st.integers(1, 1)), min_size=1, max_size=3)),
 ]
@@ -107,7 +111,8 @@ def fmus3(tmp_path_factory):
 def test_random_fmi3_call_sequences_never_crash_hang_or_misbehave(fmus3, tmp_path):
     cs = generate(1, N_CS, sequence)
     me = generate(0, N_ME, sequence)
-    jobs = [(fmus3[n], cs, "cs") for n in fmus3] + [(fmus3[n], me, "me") for n in ME_SUBSET]
+    me_fmus = [n for n in ME_SUBSET if n in fmus3]   # all of them, but for MOUNTFMI_FUZZ_FMU_DIR
+    jobs = [(fmus3[n], cs, "cs") for n in fmus3] + [(fmus3[n], me, "me") for n in me_fmus]
     hist = {}
     with ThreadPoolExecutor(max_workers=2) as ex:
         results = list(ex.map(lambda j: run_batch(j[0], j[1], str(tmp_path), j[2],
@@ -124,8 +129,9 @@ def test_random_fmi3_call_sequences_never_crash_hang_or_misbehave(fmus3, tmp_pat
     for name in sorted(total):
         print("  %-26s %s" % (name, total[name]))
     assert not problems, "\n\n".join(problems[:20]) + "\n(%d problems)" % len(problems)
-    assert executed >= (N_CS * len(fmus3) + N_ME * len(ME_SUBSET)) * 0.99
+    assert executed >= (N_CS * len(fmus3) + N_ME * len(me_fmus)) * 0.99
     # the sequences reach the states that matter: stepping, integrating, state round trips
     # succeed (measured with the defaults: 400+ doSteps, 100+ derivative evaluations)
     assert total["do_step"][0] > 200 and total["get_derivatives"][0] > 50
     assert total["deserialize"][0] > 200 and total["get_output_derivatives"][0] > 50
+    assert total["sliver"][0] >= 20 * len(fmus3), total["sliver"]   # the sliver oracle in play

@@ -9,21 +9,33 @@ signal, when it is a mountfmi.excitation dataclass, is kept in an annotation
 against the SSP 1.0 XSD that fmpy ships (``fmpy/ssp/schema``).
 
 `read_ssp` reads such a file (or any flat SSP with FMU components and connections) back
-into an `Assembly`, extracting the FMUs into a temporary folder.  `parameter_set` gives
-the parameters as an fmpy ``ParameterSet`` for ``fmpy.ssp.simulation.simulate_ssp``
+into an `Assembly`, extracting the FMUs it uses into a folder of this process
+(`mountfmi.fmu.scratch_dir`: private, locked while the process lives, removed when it
+ends -- pool and Dask workers included -- and reclaimed after a kill).  `parameter_set`
+gives the parameters as an fmpy ``ParameterSet`` for ``fmpy.ssp.simulation.simulate_ssp``
 (which ignores ParameterBindings and only applies the set it is passed).
+
+Reading is bounded like FMU loading (`mountfmi.fmu.Limits`, the MOUNTFMI_FMU_MAX_*
+variables): the entry count and the total uncompressed size are checked from the central
+directory before anything is read, SystemStructure.ssd and parameter files are held to the
+modelDescription limit, entry names are normalised before they are looked up or checked
+(``./SystemStructure.ssd`` is ``SystemStructure.ssd``; '..', absolute names, links,
+duplicates once normalised, compression other than stored/deflate and encryption are
+refused), and every entry is inflated by us and counted against its declared size, its
+CRC and the budget.  Every refusal is an `SSPError` (an AssemblyError) of one line naming
+the SSP file (and the entry).  The XML is parsed without entity expansion or network access.
 
 Not supported: nested systems, connection transformations, signal dictionaries,
 parameter mappings, system output connectors.
 """
 from __future__ import annotations
 
-import atexit
+import contextlib
 import dataclasses
 import json
 import os
 import shutil
-import tempfile
+import stat
 import zipfile
 from pathlib import Path
 from typing import Mapping
@@ -33,7 +45,7 @@ from lxml import etree
 
 from .assembly import Assembly, AssemblyError, Component, Connection, ExternalInput, _split
 
-__all__ = ["write_ssp", "read_ssp", "parameter_set", "validate_ssd", "SCHEMA_DIR"]
+__all__ = ["write_ssp", "read_ssp", "parameter_set", "validate_ssd", "SCHEMA_DIR", "SSPError"]
 
 NS = {
     "ssc": "http://ssp-standard.org/SSP1/SystemStructureCommon",
@@ -53,8 +65,25 @@ def _schema_dir() -> Path:
 SCHEMA_DIR = _schema_dir()
 
 
+class SSPError(AssemblyError):
+    """An SSP file that cannot be read: one line naming the file (and the entry)."""
+
+
 def _q(prefix: str, tag: str) -> str:
     return f"{{{NS[prefix]}}}{tag}"
+
+
+#: no entity expansion (billion laughs, external entities), no network, no huge trees
+_PARSER = etree.XMLParser(resolve_entities=False, no_network=True, huge_tree=False,
+                          load_dtd=False)
+
+
+def _parse(data: bytes, fname: str, what: str):
+    try:
+        return etree.fromstring(data, parser=_PARSER)
+    except etree.XMLSyntaxError as exc:
+        first = (str(exc).splitlines() or [type(exc).__name__])[0]
+        raise SSPError(f"{fname}: {what} is not well-formed XML: {first}") from None
 
 
 def _validate(root, xsd: str, what: str) -> None:
@@ -67,12 +96,12 @@ def _validate(root, xsd: str, what: str) -> None:
 def validate_ssd(ssd: bytes | str | os.PathLike) -> None:
     """Validate SystemStructure.ssd (bytes, or a path to an .ssd or .ssp file)."""
     if isinstance(ssd, bytes):
-        root = etree.fromstring(ssd)
+        root = _parse(ssd, "the document", "SystemStructure.ssd")
     elif str(ssd).endswith(".ssp"):
-        with zipfile.ZipFile(ssd) as z:
-            root = etree.fromstring(z.read("SystemStructure.ssd"))
+        with _SSPArchive(ssd) as a:
+            root = a.xml("SystemStructure.ssd")
     else:
-        root = etree.parse(str(ssd)).getroot()
+        root = etree.parse(str(ssd), parser=_PARSER).getroot()
     _validate(root, "SystemStructureDescription.xsd", "SystemStructure.ssd")
 
 
@@ -222,27 +251,194 @@ def write_ssp(assembly: Assembly, path: str | os.PathLike, *, parameters: str = 
     ssd = etree.tostring(root, xml_declaration=True, encoding="UTF-8", pretty_print=True)
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(path.name + ".part")
-    with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as z:
-        z.writestr("SystemStructure.ssd", ssd)
-        if ssv_bytes is not None:
-            z.writestr("resources/parameters.ssv", ssv_bytes)
-        for src, res in resources.items():
-            z.write(src, res)
-    os.replace(tmp, path)
+    try:
+        with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as z:
+            z.writestr("SystemStructure.ssd", ssd)
+            if ssv_bytes is not None:
+                z.writestr("resources/parameters.ssv", ssv_bytes)
+            for src, res in resources.items():
+                z.write(src, res)
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise
     return path
 
 
 # -------------------------------------------------------------------------- reading
 
-_extract_root = None
+class _SSPArchive:
+    """An SSP file opened for bounded reading: its entries checked from the central
+    directory (`mountfmi.fmu` rules and limits), read or extracted by normalised name."""
+
+    def __init__(self, path):
+        from .. import fmu
+        self.path = Path(path)
+        self.fname = self.path.name
+        if not self.path.exists():
+            raise SSPError(f"SSP file not found: {self.path}")
+        if not self.path.is_file():
+            raise SSPError(f"{self.path} is not a file")
+        try:
+            self.limits = fmu.Limits.current()
+        except fmu.FMUError as exc:
+            raise SSPError(str(exc)) from None
+        try:
+            self.fp = open(self.path, "rb")
+        except OSError as exc:
+            raise SSPError(f"{self.fname}: cannot read it: {exc.strerror or exc}") from None
+        try:
+            with self._refusals():
+                fmu._precheck_central_directory(self.fp, self.fname, self.limits)
+                self.fp.seek(0)
+                try:
+                    self.z = zipfile.ZipFile(self.fp)
+                except zipfile.BadZipFile as exc:
+                    if not zipfile.is_zipfile(self.path):
+                        raise SSPError(f"{self.fname} is not an SSP file (not a zip "
+                                       "archive, or a truncated one)") from None
+                    raise SSPError(f"{self.fname} is a damaged zip archive: {exc}") from None
+                except Exception as exc:  # noqa: BLE001 - zipfile raises many kinds on damage
+                    raise SSPError(f"{self.fname} is a damaged zip archive: "
+                                   f"{type(exc).__name__}: {exc}") from None
+                self.entries = self._checked_entries()
+            self.budget = fmu._Budget(self.limits.max_bytes)
+        except BaseException:
+            self.fp.close()
+            raise
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.fp.close()
+
+    @contextlib.contextmanager
+    def _refusals(self):
+        """fmu's refusals (FMUError) as SSPError, in the words of an SSP file."""
+        from .. import fmu
+        try:
+            yield
+        except fmu.FMUError as exc:
+            text = (str(exc).replace("is not an FMU", "is not an SSP file")
+                    .replace("this FMU", "this SSP file").replace("extract it", "read it")
+                    .replace("(FMUs cannot be)", "(SSP files cannot be)"))
+            raise SSPError(text) from None
+
+    def _checked_entries(self) -> dict:
+        from .. import fmu
+        fname, limits = self.fname, self.limits
+        infos = self.z.infolist()
+        if len(infos) > limits.max_entries:
+            raise SSPError(f"{fname} has {len(infos)} entries, more than the limit of "
+                           f"{limits.max_entries} (MOUNTFMI_FMU_MAX_ENTRIES); refusing to "
+                           "open it")
+        entries, first, total = {}, {}, 0
+        for info in infos:
+            raw = info.orig_filename
+
+            def refuse(reason, raw=raw):
+                raise SSPError(f"{fname}: archive entry {raw!r} {reason}; refusing to read "
+                               "this SSP file")
+            try:
+                norm = fmu.normalise_entry_name(raw, limits.max_name)
+            except fmu._Refused as why:
+                refuse(str(why))
+            kind = (info.external_attr >> 16) & 0o170000
+            if kind == stat.S_IFLNK:
+                refuse("is a symbolic link")
+            if kind in (stat.S_IFIFO, stat.S_IFCHR, stat.S_IFBLK, stat.S_IFSOCK):
+                refuse("is a device, pipe or socket, not a file")
+            if info.flag_bits & 0x1 or info.flag_bits & 0x40 or info.compress_type == 99:
+                refuse("is encrypted (SSP files cannot be)")
+            if info.compress_type not in fmu.COMPRESSION_METHODS:
+                m = info.compress_type
+                refuse(f"uses compression method {m} ({fmu._METHOD_NAMES.get(m, 'unknown')}); "
+                       "only stored (0) and deflate (8) are read")
+            is_dir = raw.replace("\\", "/").endswith("/")
+            if norm is None:
+                if info.file_size:
+                    refuse("is the archive's root folder but has content")
+                continue
+            if is_dir and info.file_size:
+                refuse("is a folder but has content")
+            if norm in first:
+                raise SSPError(f"{fname}: archive entries {first[norm]!r} and {raw!r} are the "
+                               f"same file {norm!r} once normalised; refusing to read this "
+                               "SSP file")
+            first[norm] = raw
+            if info.file_size > limits.max_bytes:
+                refuse(f"is {fmu._size(info.file_size)} uncompressed, more than the limit "
+                       f"of {fmu._size(limits.max_bytes)} (MOUNTFMI_FMU_MAX_BYTES)")
+            total += info.file_size
+            entries[norm] = fmu._Entry(info, norm, is_dir)
+        if total > limits.max_bytes:
+            raise SSPError(f"{fname} is {fmu._size(total)} uncompressed, more than the limit "
+                           f"of {fmu._size(limits.max_bytes)} (MOUNTFMI_FMU_MAX_BYTES); "
+                           "refusing to read it")
+        return entries
+
+    def entry(self, name: str, what: str):
+        """The checked entry `name` (normalised like the archive's names); SSPError when
+        it is missing or a folder, or the name would leave the archive."""
+        from .. import fmu
+        try:
+            norm = fmu.normalise_entry_name(name, self.limits.max_name)
+        except fmu._Refused as why:
+            raise SSPError(f"{self.fname}: {what} {name!r} {why}; refusing to read this "
+                           "SSP file") from None
+        e = self.entries.get(norm) if norm else None
+        if e is None or e.is_dir:
+            if what == name:
+                raise SSPError(f"{self.fname} has no {name} (not an SSP file?)")
+            raise SSPError(f"{self.fname}: {what} {name!r} is not in the archive")
+        return e
+
+    def read(self, name: str, what: str) -> bytes:
+        """An XML document of the archive, at most the modelDescription limit
+        (MOUNTFMI_FMU_MAX_MD_BYTES), inflated and CRC-checked by fmu's extractor."""
+        from .. import fmu
+        e = self.entry(name, what)
+        limit = self.limits.max_md_bytes
+        if e.info.file_size > limit:
+            raise SSPError(f"{self.fname}: {e.name} is {fmu._size(e.info.file_size)}, more "
+                           f"than the limit of {fmu._size(limit)} "
+                           "(MOUNTFMI_FMU_MAX_MD_BYTES); refusing to read it")
+        dest = _extraction_dir("ssp-read-")
+        try:
+            with self._refusals():
+                fmu._extract(self.fp, [e], dest, self.fname, self.budget)
+            return dest.joinpath(*e.name.split("/")).read_bytes()
+        finally:
+            shutil.rmtree(dest, ignore_errors=True)
+
+    def xml(self, name: str, what: str | None = None):
+        return _parse(self.read(name, what or name), self.fname, what or name)
+
+    def extract(self, name: str, dest: Path, what: str) -> Path:
+        """Extract entry `name` under `dest` (bounded, CRC-checked); its path."""
+        from .. import fmu
+        e = self.entry(name, what)
+        target = dest.joinpath(*e.name.split("/"))
+        try:
+            if target.is_symlink() or target.is_file():   # left by an earlier read_ssp
+                target.unlink()
+        except OSError as exc:
+            raise SSPError(f"{self.fname}: cannot replace {target}: "
+                           f"{exc.strerror or exc}") from None
+        with self._refusals():
+            fmu._extract(self.fp, [e], dest, self.fname, self.budget)
+        return target
 
 
-def _extraction_dir() -> Path:
-    global _extract_root
-    if _extract_root is None:
-        _extract_root = Path(tempfile.mkdtemp(prefix="mountfmi-ssp-"))
-        atexit.register(shutil.rmtree, _extract_root, True)
-    return Path(tempfile.mkdtemp(dir=_extract_root))
+def _extraction_dir(prefix: str = "ssp-") -> Path:
+    """A new folder for one SSP's FMUs inside this process's extraction folder."""
+    from .. import fmu
+    try:
+        return fmu.scratch_dir(prefix)
+    except fmu.FMUError as exc:
+        raise SSPError(str(exc)) from None
 
 
 def _parameters_from_set(ps) -> list[tuple[str, float]]:
@@ -259,7 +455,7 @@ def _parameters_from_set(ps) -> list[tuple[str, float]]:
     return out
 
 
-def _bindings(element, z: zipfile.ZipFile) -> list[tuple[str, float]]:
+def _bindings(element, z: "_SSPArchive") -> list[tuple[str, float]]:
     out = []
     for b in element.findall("ssd:ParameterBindings/ssd:ParameterBinding", NS):
         if b.find("ssd:ParameterMapping", NS) is not None:
@@ -270,8 +466,8 @@ def _bindings(element, z: zipfile.ZipFile) -> list[tuple[str, float]]:
             if b.get("sourceBase", "SSD") != "SSD":
                 raise AssemblyError(f"ParameterBinding sourceBase={b.get('sourceBase')!r} is "
                                     "not supported")
-            ps = etree.fromstring(z.read(src))
-            _validate(ps, "SystemStructureParameterValues.xsd", src)
+            ps = z.xml(src, f"parameter file {src}")
+            _validate(ps, "SystemStructureParameterValues.xsd", f"{z.fname}: {src}")
             sets.append(ps)
         sets += b.findall("ssd:ParameterValues/ssv:ParameterSet", NS)
         prefix = b.get("prefix", "")
@@ -286,8 +482,10 @@ def _bindings(element, z: zipfile.ZipFile) -> list[tuple[str, float]]:
 
 
 def _read(path):
-    with zipfile.ZipFile(path) as z:
-        root = etree.fromstring(z.read("SystemStructure.ssd"))
+    with _SSPArchive(path) as z:
+        if "SystemStructure.ssd" not in z.entries:
+            raise SSPError(f"{z.fname} has no SystemStructure.ssd (not an SSP file?)")
+        root = z.xml("SystemStructure.ssd")
         _validate(root, "SystemStructureDescription.xsd", f"{Path(path).name}: SystemStructure.ssd")
         system = root.find("ssd:System", NS)
         if system.find("ssd:Elements/ssd:System", NS) is not None:
@@ -329,25 +527,33 @@ def read_ssp(path: str | os.PathLike, signals: Mapping[str, object] | None = Non
     """
     path = Path(path)
     signals = dict(signals or {})
-    dest = Path(extract_to) if extract_to is not None else _extraction_dir()
-    dest.mkdir(parents=True, exist_ok=True)
     _, system, comps, params = _read(path)
-    with zipfile.ZipFile(path) as z:
+    if extract_to is not None:
+        dest = Path(extract_to)
+        try:
+            dest.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise SSPError(f"{path.name}: cannot extract to {dest}: "
+                           f"{exc.strerror or exc}") from None
+    else:
+        dest = _extraction_dir()
+    with _SSPArchive(path) as z:
         components = []
         extracted: dict[str, Path] = {}
-        for c in comps:
-            src = c.get("source")
-            if src not in extracted:
-                if src not in z.namelist():
-                    raise AssemblyError(f"{path.name}: component {c.get('name')!r} refers to "
-                                        f"{src!r}, which is not in the archive")
-                target = (dest / src).resolve()
-                if dest.resolve() not in target.parents:
-                    raise AssemblyError(f"{path.name}: resource {src!r} escapes the folder")
-                target.parent.mkdir(parents=True, exist_ok=True)
-                target.write_bytes(z.read(src))
-                extracted[src] = target
-            components.append(Component(c.get("name"), extracted[src], params[c.get("name")]))
+        try:
+            for c in comps:
+                src = c.get("source")
+                if src is None:
+                    raise SSPError(f"{path.name}: component {c.get('name')!r} has no source")
+                if src not in extracted:
+                    extracted[src] = z.extract(src, dest, f"component {c.get('name')!r} "
+                                                          "refers to")
+                components.append(Component(c.get("name"), extracted[src],
+                                            params[c.get("name")]))
+        except BaseException:
+            if extract_to is None:
+                shutil.rmtree(dest, ignore_errors=True)
+            raise
 
     sys_signals = {}
     for conn in system.findall("ssd:Connectors/ssd:Connector", NS):
