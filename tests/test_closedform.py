@@ -8,6 +8,8 @@ from scipy import signal
 from mountfmi import closedform as cf
 
 F = np.geomspace(0.01, 100.0, 3001)
+#: The article's four mounts (its Eqs. 6, 7, 14, 15), whose governing equations are below.
+ARTICLE = tuple(cf.ARTICLE_EQUATIONS)
 
 
 def solve_governing(mount, f, M, K, C, Cd=None, Kd=None):
@@ -37,7 +39,7 @@ pos = st.floats(min_value=0.05, max_value=20.0)
 
 
 @settings(max_examples=40, deadline=None)
-@given(mount=st.sampled_from(cf.MOUNTS), m=pos, k=pos, c=pos, cd=pos, kd=pos)
+@given(mount=st.sampled_from(ARTICLE), m=pos, k=pos, c=pos, cd=pos, kd=pos)
 def test_transmissibility_matches_governing_equations(mount, m, k, c, cd, kd):
     p = dict(M=250 * m, K=16000 * k, C=1000 * c, Cd=1000 * cd, Kd=8000 * kd)
     use = {n: p[n] for n in cf.parameters_of(mount)}
@@ -58,9 +60,9 @@ def hand_polynomials(mount, M, K, C, Cd=None, Kd=None):
     return pm([K], [C, Kd]), ps(pm([M, 0, K], [C, K + Kd]), [K * K])
 
 
-@pytest.mark.parametrize("mount", cf.MOUNTS)
+@pytest.mark.parametrize("mount", ARTICLE)
 def test_against_scipy_freqs_and_tf_polynomials(mount):
-    p = {n: cf.DEFAULTS[n] for n in cf.parameters_of(mount)}
+    p = {n: cf.ARTICLE_VALUES[n] for n in cf.parameters_of(mount)}
     w = 2 * np.pi * F
     _, h_hand = signal.freqs(*hand_polynomials(mount, **p), worN=w)
     _, h_tf = signal.freqs(*cf.tf_polynomials(mount, **p), worN=w)
@@ -69,9 +71,9 @@ def test_against_scipy_freqs_and_tf_polynomials(mount):
     np.testing.assert_allclose(T, h_tf, rtol=1e-12)
 
 
-@pytest.mark.parametrize("mount", cf.MOUNTS)
+@pytest.mark.parametrize("mount", ARTICLE)
 def test_article_equations_equal_k_over_ms2_plus_k(mount):
-    p = {n: cf.DEFAULTS[n] for n in cf.parameters_of(mount)}
+    p = {n: cf.ARTICLE_VALUES[n] for n in cf.parameters_of(mount)}
     s = 2j * np.pi * F
     k = cf.dynamic_stiffness(mount, s, **p)
     np.testing.assert_allclose(cf.ARTICLE_EQUATIONS[mount](s, **p),
@@ -80,7 +82,7 @@ def test_article_equations_equal_k_over_ms2_plus_k(mount):
                                k / (p["M"] * s**2 + k), rtol=1e-11)
 
 
-@pytest.mark.parametrize("mount", cf.MOUNTS)
+@pytest.mark.parametrize("mount", ARTICLE)
 def test_unit_transmissibility_at_dc(mount):
     assert cf.transmissibility(mount, 0.0) == pytest.approx(1.0, abs=1e-15)
     assert abs(cf.transmissibility(mount, 1e-6)) == pytest.approx(1.0, abs=1e-6)
@@ -127,7 +129,7 @@ def test_static_stiffness_and_landmarks():
     assert cf.static_stiffness("series") == 0 and cf.static_stiffness("typeI") == 0
     assert cf.static_stiffness("typeII", Kd=16000) == pytest.approx(8000)
     s = 1e-9j
-    for m in cf.MOUNTS:
+    for m in ARTICLE:
         assert cf.dynamic_stiffness(m, s).real == pytest.approx(cf.static_stiffness(m), abs=1e-3)
     assert cf.natural_frequency_hz() == pytest.approx(1.2732395, rel=1e-7)
     assert cf.series_peak_free_limit() == pytest.approx(1414.2136, rel=1e-7)
@@ -172,7 +174,7 @@ def test_high_frequency_slopes():
         assert 20 * np.log10(m100 / m10) == pytest.approx(slope, abs=2.5)
     # exact slope formula against a numerical derivative
     f = np.geomspace(0.05, 50, 7)
-    for mount in cf.MOUNTS:
+    for mount in ARTICLE:
         h = 1e-6
         num = (20 * np.log10(np.abs(cf.transmissibility(mount, f * 10**h))
                              / np.abs(cf.transmissibility(mount, f * 10**-h)))) / (2 * h)
@@ -201,7 +203,7 @@ def test_type_i_cd_matters_little_at_low_frequency():
 
 
 def test_phase_unwrapped_from_zero():
-    T = np.array([cf.transmissibility(m, F) for m in cf.MOUNTS])
+    T = np.array([cf.transmissibility(m, F) for m in ARTICLE])
     _, ph = cf.magnitude_phase(T)
     assert np.all(np.abs(ph[:, 0]) < 1.0)
     assert np.all(np.abs(np.diff(ph, axis=1)) < 5.0)

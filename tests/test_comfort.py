@@ -135,7 +135,7 @@ def test_exact_rms_equals_lyapunov(mount):
 
 @pytest.fixture(scope="module")
 def fmus(tmp_path_factory):
-    return two_mass_fmus(tmp_path_factory, list(twomass.FMU_NAMES.values()))
+    return two_mass_fmus(tmp_path_factory, [twomass.fmu_name(m) for m in twomass.two_mass_mounts()])
 
 
 def test_fmu_frf_gives_the_closed_form_metrics(fmus):
@@ -152,11 +152,11 @@ def test_fmu_frf_gives_the_closed_form_metrics(fmus):
 METRICS = ("weighted_rms_acceleration", "rms_acceleration", "rms_travel", "rms_tyre_load")
 
 
-@pytest.mark.parametrize("mount", twomass.MOUNTS)
+@pytest.mark.parametrize("mount", twomass.two_mass_mounts())
 def test_time_domain_equals_frequency_domain(fmus, mount):
     # dn = 0.01 cycles/m: 282 lines, road period 5 s at 20 m/s (a short test record)
     road = ISO8608Road("C", 20.0, dn=0.01, seed=1)
-    t, values, window = comfort.simulate_road(fmus[twomass.FMU_NAMES[mount]], road,
+    t, values, window = comfort.simulate_road(fmus[twomass.fmu_name(mount)], road,
                                               settle=8.0, periods=1, step=1e-3)
     td = comfort.time_metrics(t, values, window)
     frf = comfort.closed_form_frf(mount)

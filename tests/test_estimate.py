@@ -59,7 +59,7 @@ def test_sine_fit_exact_on_any_sampling():
     assert fit.phasor == pytest.approx(1.7 * np.exp(-0.9j))
 
 
-@pytest.mark.parametrize("mount", cf.MOUNTS)
+@pytest.mark.parametrize("mount", tuple(cf.ARTICLE_EQUATIONS))
 def test_stepped_sine_from_rest_recovers_T(mount):
     records = []
     for f in (0.3, 1.2, 5.0, 30.0):
@@ -89,7 +89,7 @@ def test_steady_state_reached_judges_from_data():
 MS = ex.Multisine.for_band(0.1, 20.0, 30, 10.0)
 
 
-@pytest.mark.parametrize("mount", cf.MOUNTS)
+@pytest.mark.parametrize("mount", tuple(cf.ARTICLE_EQUATIONS))
 def test_multisine_exact_bins(mount):
     fs = 200.0
     t = np.arange(0, 3 * MS.period, 1 / fs)
@@ -186,7 +186,7 @@ def pulse_record(mount, duration, fs=4000.0, **p):
     return t, ua, from_rest(mount, t, ua, **p)          # body acceleration (same T)
 
 
-@pytest.mark.parametrize("mount", cf.MOUNTS)
+@pytest.mark.parametrize("mount", tuple(cf.ARTICLE_EQUATIONS))
 def test_impulse_no_window(mount):
     t, u, y = pulse_record(mount, 10.0)
     frf = est.impulse_frf(t, u, y, window="none", fmax=100.0)

@@ -89,14 +89,14 @@ def test_transmissibility_rejects_bad_requests():
 def test_linearize_is_exact(mount, assembly):
     res = E.transmissibility(mount, GRID, method="linearize", assembly=assembly)
     _check(res, 1e-9, 1e-7)
-    assert res.info["closed_form_source"] == "closedform.transmissibility"
+    assert "exact T(s) derived from QuarterCar" in res.info["closed_form_source"]
     assert ("separately" in res.info["linearized"]) == (assembly != "monolithic")
 
 
-def test_typeIII_reference_is_the_linearisation():
+def test_typeIII_reference_is_its_derived_transfer_function():
     res = E.transmissibility("typeIII", GRID, method="linearize", assembly="stitched")
-    assert "linearization" in res.info["closed_form_source"]
-    _check(res, 1e-9, 1e-7)     # stitched linear coupling = monolithic linearisation
+    assert "derived from QuarterCarTypeIII" in res.info["closed_form_source"]
+    _check(res, 1e-9, 1e-7)     # stitched linear coupling = the exact T(s)
     # the limit Cd -> 0 is the type II mount
     near2 = E.transmissibility("typeIII", GRID[::10], {"Cd": 1e-6}, method="linearize")
     np.testing.assert_allclose(near2.response, cf.transmissibility("typeII", GRID[::10]),

@@ -139,7 +139,7 @@ def test_bad_arguments(kw, needle):
 @pytest.fixture(scope="module")
 def fmu_dir(tmp_path_factory):
     d = Path(os.environ.get("MOUNTFMI_FMU_DIR") or REPO / "fmus")
-    names = list(rig.FMU_NAME.values())
+    names = [rig.fmu_name(c) for c in rig.configs()]
     if all((d / f"{n}.fmu").is_file() for n in names):
         return d
     out = tmp_path_factory.getbasetemp() / "rig-fmus"      # shared by the test modules

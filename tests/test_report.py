@@ -21,7 +21,7 @@ def closed_form_rows(mount, params, f=F, perturb=0.0):
     mag, ph = cf.magnitude_phase(cf.transmissibility(mount, f, **p))
     rows = []
     for i, fi in enumerate(f):
-        r = {"mount": mount, **{c: p.get(c) for c in report.PARAM_COLUMNS},
+        r = {"mount": mount, **{c: p.get(c) for c in report.param_columns()},
              "frequency_hz": float(fi), "magnitude": float(mag[i]) * (1 + perturb),
              "phase_deg": float(ph[i]) + perturb, "closed_form_magnitude": float(mag[i]),
              "closed_form_phase_deg": float(ph[i]), "method": "closed", "assembly": "none"}
@@ -41,10 +41,10 @@ def test_csv_round_trip_is_exact_and_atomic(tmp_path, article_rows):
     path = report.write_table(article_rows, tmp_path / "t.csv")
     assert [p.name for p in tmp_path.iterdir()] == ["t.csv"]  # no temp file left behind
     back = report.read_table(path)
-    assert back == [{c: r.get(c) for c in report.COLUMNS} for r in article_rows]
+    assert back == [{c: r.get(c) for c in report.columns()} for r in article_rows]
     with open(path, newline="") as fh:
         header = next(csv.reader(fh))
-    assert tuple(header) == report.COLUMNS
+    assert tuple(header) == report.columns()
     # parameters a mount lacks are empty cells, floats are exact reprs
     text = path.read_text().splitlines()
     assert text[1].startswith("parallel,250.0,16000.0,400.0,,,0.1,")
@@ -67,7 +67,7 @@ def test_parquet(tmp_path, article_rows):
         return
     path = report.write_table(article_rows, tmp_path / "t.parquet", "parquet")
     back = report.read_table(path)
-    assert back == [{c: r.get(c) for c in report.COLUMNS} for r in article_rows]
+    assert back == [{c: r.get(c) for c in report.columns()} for r in article_rows]
 
 
 def test_curves_from_rows_groups_in_order(article_rows):

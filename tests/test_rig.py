@@ -33,7 +33,7 @@ F = np.geomspace(1.0, 300.0, 200)
 @pytest.fixture(scope="module")
 def fmu_dir(tmp_path_factory):
     d = Path(os.environ.get("MOUNTFMI_FMU_DIR") or REPO / "fmus")
-    names = list(rig.FMU_NAME.values())
+    names = [rig.fmu_name(c) for c in rig.configs()]
     if all((d / f"{n}.fmu").is_file() for n in names):
         return d
     out = tmp_path_factory.getbasetemp() / "rig-fmus"      # shared by the test modules
@@ -107,11 +107,11 @@ def test_series_module_with_kelvin_voigt_pad_is_type_ii():
 OTHER = dict(M=0.31, K=5200.0, k_pad=9100.0, g_inf=0.35, tau_2=0.005, m_base=3.0)
 
 
-@pytest.mark.parametrize("config", rig.CONFIGS)
+@pytest.mark.parametrize("config", rig.configs())
 @pytest.mark.parametrize("which", ["defaults", "other"])
 def test_fmu_linearisation_equals_closed_form(fmu_dir, config, which):
     params = {} if which == "defaults" else OTHER
-    lin = fmu.linearize(fmu_dir / f"{rig.FMU_NAME[config]}.fmu", params)
+    lin = fmu.linearize(fmu_dir / f"{rig.fmu_name(config)}.fmu", params)
     assert lin.inputs == ["f_hammer"]
     assert len(lin.states) == 7                 # base, plate (s, v), three pad branches
     T = rig.linearized_transmissibility(config, F, lin=lin)
@@ -150,7 +150,7 @@ def test_exponential_window_gives_T_at_shifted_s():
     assert np.allclose(h2.response, h1.response, rtol=1e-8)
 
 
-@pytest.mark.parametrize("config", rig.CONFIGS)
+@pytest.mark.parametrize("config", rig.configs())
 def test_virtual_test_without_noise_recovers_the_linearisation(fmu_dir, config):
     r = rig.virtual_test(config, test=rig.HammerTest(noise_rms=0.0, hits=3), fmu_dir=fmu_dir)
     m = r.in_band(BAND)
@@ -177,7 +177,7 @@ def test_virtual_test_without_window_recovers_T_at_jw(fmu_dir):
 
 def test_noise_lowers_the_coherence_where_the_plate_signal_is_weak(fmu_dir):
     res = {c: rig.virtual_test(c, test=rig.HammerTest(noise_rms=0.01, seed=3), fmu_dir=fmu_dir,
-                               keep_records=False) for c in rig.CONFIGS}
+                               keep_records=False) for c in rig.configs()}
     for c, r in res.items():
         f, coh = r.frf.frequency_hz, r.frf.coherence
         low, high = (f >= 10) & (f <= 30), (f >= 80) & (f <= 100)

@@ -24,7 +24,7 @@ OTHER_TYPE_II = dict(M=320.0, K=20000.0, C=1500.0, Kd=5000.0, m_u=45.0, kt=23000
 
 @pytest.fixture(scope="module")
 def fmus(tmp_path_factory):
-    return two_mass_fmus(tmp_path_factory, list(twomass.FMU_NAMES.values()))
+    return two_mass_fmus(tmp_path_factory, [twomass.fmu_name(m) for m in twomass.two_mass_mounts()])
 
 
 def _simulate(path, params, stop=40.0):
@@ -50,7 +50,7 @@ def test_formulas():
     assert static.static_response("typeII", Kd=0.0).sag is None
 
 
-@pytest.mark.parametrize("bad", [dict(mount="typeIV"), dict(mount="typeII"),
+@pytest.mark.parametrize("bad", [dict(mount="typeIV"), dict(mount="typeII", Kd=-1.0),
                                  dict(mount="parallel", M=0.0), dict(mount="series", C=-1.0)])
 def test_bad_input(bad):
     with pytest.raises(ValueError):
@@ -60,7 +60,7 @@ def test_bad_input(bad):
 @pytest.mark.parametrize("mount", list(CASES))
 def test_against_fmu_with_gravity(fmus, mount):
     params = CASES[mount]
-    r = _simulate(fmus[twomass.FMU_NAMES[mount]], params)
+    r = _simulate(fmus[twomass.fmu_name(mount)], params)
     t, travel = r["time"], r["travel"]
     ref = static.static_response(mount, g=G, **params)
     M, m_u, kt = params["M"], 40.0, 200000.0

@@ -332,6 +332,25 @@ def test_bad_input_exits_2_with_one_line_and_writes_nothing(argv, message, tmp_p
     assert sorted(p.relative_to(tmp_path) for p in tmp_path.rglob("*")) == before
 
 
+@pytest.mark.parametrize("where", ["inside-a-file", "proc"])
+def test_unwritable_output_folder_exits_2_with_one_line(where, tmp_path, capsys):
+    """--out that cannot be made (through a file, under /proc): one line, exit 2, not a
+    traceback from the journal writer."""
+    if where == "proc":
+        if not os.path.isdir("/proc/self"):
+            pytest.skip("no /proc here")
+        out = "/proc/mountfmi-sweep-test"
+    else:
+        (tmp_path / "file").write_text("x")
+        out = str(tmp_path / "file" / "sweep")
+    rc = cli.main(["sweep", "--mount", "series", "--set", "C=900", "--freq", FAST,
+                   "--method", "linearize", "--jobs", "1", "--no-plots", "--out", out])
+    err = capsys.readouterr().err
+    assert rc == 2
+    assert err.count("\n") == 1 and err.startswith("sweep: cannot create the output folder")
+    assert out in err
+
+
 def test_parquet_without_engine_is_a_usage_error(tmp_path, monkeypatch, capsys):
     from mountfmi import report
     monkeypatch.setattr(report, "parquet_engine", lambda: None)
@@ -431,6 +450,57 @@ def test_resume_reruns_only_missing_tasks(tmp_path, fast_reference):
         sweep.run_sweep(tasks[:-1], out, jobs=1, resume=True, progress=False)
 
 
+def test_edited_journal_entry_is_recomputed_with_a_note(tmp_path, fast_reference, capsys):
+    """Journal entries carry a SHA-256 of their content: one edited into other valid JSON
+    (a magnitude changed, the checksum dropped, another task's rows pasted in) is not
+    taken on --resume but recomputed, with one line on stderr naming it."""
+    import shutil
+    out = tmp_path / "copy"
+    shutil.copytree(fast_reference.out_dir, out)
+    (out / "transmissibility.csv").unlink()
+    journal = sorted((out / "journal").glob("*.json"))
+    for p in journal:
+        entry = json.loads(p.read_text())
+        assert entry[sweep.CHECKSUM] == sweep._entry_sha256(entry)
+    edited = json.loads(journal[2].read_text())
+    edited["rows"][5][1] *= 1.5                       # |T| at one frequency, 50 % off
+    journal[2].write_text(json.dumps(edited))
+    unsigned = json.loads(journal[4].read_text())
+    del unsigned[sweep.CHECKSUM]
+    journal[4].write_text(json.dumps(unsigned))
+    swapped = json.loads(journal[6].read_text())
+    swapped["task"]["params"]["C"] += 1.0          # another task's entry under this name,
+    swapped[sweep.CHECKSUM] = sweep._entry_sha256(swapped)   # even with a right checksum
+    journal[6].write_text(json.dumps(swapped))
+    capsys.readouterr()
+    tasks = sweep.article_study(freq=FAST, method="linearize")
+    res = sweep.run_sweep(tasks, out, jobs=1, resume=True, plots=False, progress=False)
+    err = capsys.readouterr().err.splitlines()
+    assert (res.n_run, res.n_resumed) == (3, 9)
+    assert res.table_path.read_bytes() == fast_reference.table_path.read_bytes()
+    notes = [line for line in err if line.startswith("note: journal entry")]
+    assert len(notes) == 3, err
+    for p, why in ((journal[2], "does not match its checksum"),
+                   (journal[4], "has no checksum"), (journal[6], "describes another task")):
+        assert [n for n in notes if p.name in n and why in n], (p.name, why, notes)
+    for p in (journal[2], journal[4], journal[6]):   # rewritten, with a valid checksum
+        entry = json.loads(p.read_text())
+        assert entry[sweep.CHECKSUM] == sweep._entry_sha256(entry)
+    # the CLI says the same, one line per entry, and exits 0
+    edited = json.loads(journal[0].read_text())
+    edited["rows"][0][2] = -edited["rows"][0][2]
+    journal[0].write_text(json.dumps(edited))
+    (out / "transmissibility.csv").unlink()
+    r = subprocess.run([sys.executable, "-m", "mountfmi", "sweep", "--method", "linearize",
+                        "--no-plots", "--freq", FAST, "--jobs", "1", "--out", str(out),
+                        "--resume"], env=_env(), capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    lines = [x for x in r.stderr.splitlines() if not x.startswith("warning:")]
+    assert len(lines) == 1 and journal[0].name in lines[0], r.stderr
+    assert "12 curves (1 run, 11 resumed)" in r.stdout
+    assert (out / "transmissibility.csv").read_bytes() == fast_reference.table_path.read_bytes()
+
+
 def test_two_jobs_equal_one(tmp_path, fast_reference):
     res = sweep.run_sweep(sweep.article_study(freq=FAST, method="linearize"),
                           tmp_path / "j2", jobs=2, plots=False, progress=False)
@@ -453,12 +523,14 @@ def test_dask_local_cluster_equals_serial(tmp_path, fast_reference):
                               progress=False)
     assert res.executor == "dask" and res.jobs == 2
     assert res.table_path.read_bytes() == fast_reference.table_path.read_bytes()
-    # the FMUs were shipped to the workers and extracted there, once, keyed by hash
+    # the FMUs were shipped to the workers and extracted there, once, keyed by hash, with
+    # what the workers read the catalogue from: the manifest and the body's FMU
     shipped = list(worker_tmp.glob("mountfmi-dask-fmus-*"))
     assert len(shipped) == 1
     assert sorted(p.name for p in shipped[0].glob("*.fmu")) == [
-        "QuarterCarParallel.fmu", "QuarterCarSeries.fmu", "QuarterCarTypeI.fmu",
+        "Body.fmu", "QuarterCarParallel.fmu", "QuarterCarSeries.fmu", "QuarterCarTypeI.fmu",
         "QuarterCarTypeII.fmu"]
+    assert (shipped[0] / "manifest.json").is_file()
 
 
 def test_resume_refuses_changed_fmus(tmp_path):

@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from mountfmi import closedform, comfort, fmu, twomass
+from mountfmi import comfort, fmu, mounts, twomass
 
 REPO = Path(__file__).resolve().parents[1]
 FREQ = np.logspace(-1, 2, 150)
@@ -26,6 +26,16 @@ OTHER = {"parallel": dict(M=300.0, K=21000.0, C=650.0, m_u=35.0, kt=180000.0, ct
          "typeI": dict(M=300.0, K=20000.0, C=800.0, Cd=450.0, m_u=30.0, kt=150000.0, ct=80.0),
          "typeII": dict(M=220.0, K=12000.0, C=1500.0, Kd=3000.0, m_u=50.0, kt=220000.0,
                         ct=10.0)}
+#: The catalogue's mounts with a two-mass FMU (a new one is tested like these).
+MOUNTS = twomass.two_mass_mounts()
+
+
+def other(mount):
+    """Another parameter set than the defaults: OTHER, or the defaults scaled."""
+    if mount in OTHER:
+        return OTHER[mount]
+    p = {n: 1.3 * v for n, v in mounts.get(mount).defaults.items()}
+    return {**p, "m_u": 35.0, "kt": 180000.0, "ct": 120.0}
 
 
 def two_mass_fmus(tmp_path_factory, names):
@@ -43,18 +53,18 @@ def two_mass_fmus(tmp_path_factory, names):
 
 @pytest.fixture(scope="module")
 def fmus(tmp_path_factory):
-    return two_mass_fmus(tmp_path_factory, list(twomass.FMU_NAMES.values()))
+    return two_mass_fmus(tmp_path_factory, [twomass.fmu_name(m) for m in MOUNTS])
 
 
 def _rel(a, b):
     return float(np.max(np.abs(a - b) / np.abs(b)))
 
 
-@pytest.mark.parametrize("mount", twomass.MOUNTS)
+@pytest.mark.parametrize("mount", MOUNTS)
 @pytest.mark.parametrize("which", ["defaults", "other"])
 def test_closed_forms_equal_linearised_fmu(fmus, mount, which):
-    params = {} if which == "defaults" else OTHER[mount]
-    lin = fmu.linearize(fmus[twomass.FMU_NAMES[mount]], params)
+    params = {} if which == "defaults" else other(mount)
+    lin = fmu.linearize(fmus[twomass.fmu_name(mount)], params)
     assert lin.inputs == ["s_road", "v_road"] and lin.input_derivatives == {"s_road": "v_road"}
     ref = twomass.responses_s(mount, 2j * np.pi * FREQ, **params)
     for out in twomass.OUTPUTS:
@@ -71,30 +81,30 @@ def test_fmu_defaults_are_the_documented_ones(fmus):
     assert {k: start[k] for k in twomass.WHEEL_DEFAULTS} == dict(twomass.WHEEL_DEFAULTS)
 
 
-@pytest.mark.parametrize("mount", twomass.MOUNTS)
+@pytest.mark.parametrize("mount", MOUNTS)
 def test_tyre_load_is_the_inertia_of_both_masses(mount):
     s = 2j * np.pi * FREQ
-    p = OTHER[mount]
+    p = other(mount)
     r = twomass.responses_s(mount, s, **p)
     inertia = p["M"] * s**2 * r["s_body"] + p["m_u"] * s**2 * r["s_wheel"]
     assert _rel(r["f_tyre"], inertia) < 1e-10
     assert _rel(r["travel"], r["s_body"] - r["s_wheel"]) < 1e-10
 
 
-@pytest.mark.parametrize("mount", twomass.MOUNTS)
+@pytest.mark.parametrize("mount", MOUNTS)
 def test_massless_wheel_on_rigid_tyre_is_the_article_quarter_car(mount):
-    p = {k: v for k, v in closedform.DEFAULTS.items() if k in closedform.parameters_of(mount)}
+    p = mounts.get(mount).defaults
     T2 = twomass.transmissibility(mount, FREQ, m_u=1e-9, kt=1e13, ct=0.0, **p)
-    T1 = closedform.transmissibility(mount, FREQ, **p)
+    T1 = mounts.get(mount).transmissibility(FREQ, **p)
     assert _rel(T2, T1) < 1e-6
 
 
-@pytest.mark.parametrize("mount", twomass.MOUNTS)
+@pytest.mark.parametrize("mount", MOUNTS)
 def test_mode_frequencies_are_the_fmu_eigenvalues(fmus, mount):
-    lin = fmu.linearize(fmus[twomass.FMU_NAMES[mount]], OTHER[mount])
+    lin = fmu.linearize(fmus[twomass.fmu_name(mount)], other(mount))
     ev = np.linalg.eigvals(lin.A)
     ref = np.sort(np.abs(ev[ev.imag > 1e-9].imag) / (2 * np.pi))
-    assert twomass.mode_frequencies_hz(mount, **OTHER[mount]) == pytest.approx(ref, rel=1e-9)
+    assert twomass.mode_frequencies_hz(mount, **other(mount)) == pytest.approx(ref, rel=1e-9)
 
 
 def test_default_modes_body_and_wheel_hop():
@@ -123,10 +133,10 @@ def test_unknown_output():
         twomass.frequency_response("series", [1.0], "v_body")
 
 
-@pytest.mark.parametrize("mount", twomass.MOUNTS)
+@pytest.mark.parametrize("mount", MOUNTS)
 def test_mode_damping_is_the_fmu_eigenvalues(fmus, mount):
-    lin = fmu.linearize(fmus[twomass.FMU_NAMES[mount]], OTHER[mount])
+    lin = fmu.linearize(fmus[twomass.fmu_name(mount)], other(mount))
     ev = np.linalg.eigvals(lin.A)
     ev = ev[ev.imag > 1e-9]
     ref = sorted((abs(z) / (2 * np.pi), -z.real / abs(z)) for z in ev)
-    assert np.allclose(twomass.modes(mount, **OTHER[mount]), ref, rtol=1e-9)
+    assert np.allclose(twomass.modes(mount, **other(mount)), ref, rtol=1e-9)

@@ -98,9 +98,11 @@ F_MIN, F_MAX = 0.1, 100.0
 
 def _sizes(quick: bool) -> dict:
     if quick:
+        from . import mounts
+        m = mounts.get(MOUNT)   # the benchmarked mount's force element and quarter car
         return {"points": 10, "naive_points": 5, "master_steps": 1000, "master_repeats": 1,
-                "fmu_steps": 2000, "sweep": "quick", "exporter_models": ["SeriesMount",
-                                                                        "QuarterCarSeries"],
+                "fmu_steps": 2000, "sweep": "quick",
+                "exporter_models": [m.force_element, m.quarter_car],
                 "context": False, "tuned": False}
     return {"points": 200, "naive_points": 20, "master_steps": 5000, "master_repeats": 2,
             "fmu_steps": 5000, "sweep": "article", "exporter_models": None,
@@ -267,12 +269,13 @@ def _diagnose_runs(runs, wall_s) -> dict:
 
 
 def bench_curve(fmu_dir: Path, sizes: dict, repeat: int, log: Callable) -> dict:
-    from . import closedform as cf
     from . import experiment as E
+    from . import mounts
     freqs = np.geomspace(F_MIN, F_MAX, sizes["points"])
     nf = np.geomspace(F_MIN, F_MAX, sizes["naive_points"])
-    naive_fmu = fmu_dir / f"{E.MONOLITHIC_FMU[MOUNT]}.fmu"
-    ref_n = cf.transmissibility(MOUNT, nf)
+    m = mounts.get(MOUNT, fmu_dir)
+    naive_fmu = fmu_dir / f"{m.fmu('quarterCar')}.fmu"
+    ref_n = m.transmissibility(nf, **m.defaults)
     runs, diag = [], {}
     for k in range(repeat):
         log(f"curve {k + 1}/{repeat}: stitched stepped sine, {freqs.size} points")
@@ -463,10 +466,11 @@ def _per_call(fn, min_s=0.2):
 
 
 def bench_fmu(fmu_dir: Path, sizes: dict, repeat: int, log: Callable) -> dict:
-    from . import closedform as cf
     from . import experiment as E
     from . import fmu as fmu_mod
-    path = fmu_dir / f"{E.MONOLITHIC_FMU[MOUNT]}.fmu"
+    from . import mounts
+    m = mounts.get(MOUNT, fmu_dir)
+    path = fmu_dir / f"{m.fmu('quarterCar')}.fmu"
     lf = fmu_mod.open_fmu(path, "cs")
     tol, f_sine = 1e-10, 2.0
     n = sizes["fmu_steps"]
@@ -504,7 +508,7 @@ def bench_fmu(fmu_dir: Path, sizes: dict, repeat: int, log: Callable) -> dict:
                 row[f"{tag}_doStep_us_per_internal_step"] = do / max(internal, 1) * 1e6
                 row[f"{tag}_rejected"] = st[1]
         row["closed_form_us_per_curve"] = _per_call(
-            lambda: cf.transmissibility(MOUNT, freqs)) * 1e6
+            lambda: m.transmissibility(freqs, **m.defaults)) * 1e6
         for asm in ("monolithic", "stitched"):
             row[f"linearize_{asm}_ms_per_curve"] = _per_call(
                 lambda: E.transmissibility(MOUNT, freqs, method="linearize", assembly=asm,
@@ -570,13 +574,12 @@ def _parallel_ceiling(scale: float = 1.0, repeat: int = 2) -> dict:
 
 
 def bench_sweep(fmu_dir: Path, sizes: dict, repeat: int, log: Callable) -> dict:
-    from . import closedform as cf
     from . import experiment as E  # noqa: F401 - imported before timing, like the CLI
     from . import sweep as sw
     tasks, what = _sweep_tasks(sizes["sweep"])
     # the summary's imports (scipy.optimize) are paid once per process; warm them so the
     # first timed sweep (1 worker) does not carry them and flatter the ratio
-    cf.exact_features("series")
+    import scipy.optimize  # noqa: F401
     runs = []
     out = {"tasks": len(tasks), "study": what, "method": tasks[0].method,
            "assembly": tasks[0].assembly, "plots": False}

@@ -205,11 +205,32 @@ def write_private(path, data: bytes, mode: int = 0o600) -> None:
     fsync_dir(path.parent)
 
 
+#: descriptors of the locks `locked` holds, by the process that took them: a forked child
+#: closes its copies at once (os.register_at_fork), so a lock never outlives its taker in
+#: a worker process that the taker forked (a pool worker lingering after its parent was
+#: killed would otherwise keep the parent's sweep folder locked)
+_held_fds: dict = {}
+
+
+def _drop_inherited_locks() -> None:
+    for fd in list(_held_fds):
+        with contextlib.suppress(OSError):
+            os.close(fd)
+    _held_fds.clear()
+
+
+if hasattr(os, "register_at_fork"):
+    os.register_at_fork(after_in_child=_drop_inherited_locks)
+
+
 @contextlib.contextmanager
-def locked(path):
+def locked(path, wait: bool = True):
     """An exclusive advisory lock (flock) on the file `path` (made 0600) for the
     duration of the block; yields True, or False where the file system has no locks (the
-    block runs unlocked then: callers must stay correct without it)."""
+    block runs unlocked then: callers must stay correct without it).  With `wait` False,
+    BlockingIOError at once when another process holds the lock.  The lock goes with the
+    process (a killed holder releases it), and a child forked inside the block does not
+    hold it (its copy of the descriptor is closed at the fork)."""
     try:
         import fcntl
     except ImportError:          # not POSIX
@@ -221,21 +242,28 @@ def locked(path):
     except OSError:
         yield False
         return
+    pid = os.getpid()
     try:
         try:
             check_private(path, os.fstat(fd), kind="lock file")
-            fcntl.flock(fd, fcntl.LOCK_EX)
+            fcntl.flock(fd, fcntl.LOCK_EX | (0 if wait else fcntl.LOCK_NB))
             held = True
+        except BlockingIOError:
+            raise
         except OSError:
             held = False
+        if held:
+            _held_fds[fd] = pid
         try:
             yield held
         finally:
-            if held:
+            if held and os.getpid() == pid:
+                _held_fds.pop(fd, None)
                 with contextlib.suppress(OSError):
                     fcntl.flock(fd, fcntl.LOCK_UN)
     finally:
-        os.close(fd)
+        if os.getpid() == pid:       # a forked child closed its copy at the fork
+            os.close(fd)
 
 
 # --------------------------------------------------------------------------- where

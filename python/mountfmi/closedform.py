@@ -1,13 +1,22 @@
-"""Closed-form transmissibility and dynamic stiffness of the article's four mounts.
+"""The article's closed forms, written by hand: the independent check of the derived ones.
 
-The reference the FMU results are checked against. Every mount is a massless two-port
-between base (y) and body (x, mass M): the force depends only on z = x - y through the
-dynamic stiffness k(s), so T(s) = X/Y = k(s) / (M s^2 + k(s)).
+The reference every output compares against is the exact transfer function the exporter
+derives from each mount's own equations (mountfmi.mounts, stored in fmus/manifest.json);
+this module keeps the article's equations as an *independent* check of that derivation
+(tests/test_mounts.py: the two agree to 1e-12 from 0.01 to 1000 Hz at random parameters),
+plus the article's data (Tables 1 and 2, the parameter sweeps of its figures, landmark
+formulas) and the curve analysis every summary uses (magnitude_phase, curve_features,
+exact_features_of).
+
+Every mount is a massless two-port between base (y) and body (x, mass M): the force
+depends only on z = x - y through the dynamic stiffness k(s), so T(s) = X/Y =
+k(s) / (M s^2 + k(s)). Written by hand (HAND_WRITTEN):
 
     parallel  k = K + C s                          T1      (article Eq. 6)
     series    k = K C s / (K + C s)                T2      (Eq. 7)
     typeI     k = (K + Cd s) C s / (K + (Cd+C) s)  T2e_I   (Eq. 14)
     typeII    k = K (Kd + C s) / (K + Kd + C s)    T2e_II  (Eq. 15)
+    typeIII   k = (K + Cd s)(Kd + C s) / (K + Cd s + Kd + C s)   (not in the article)
 
 Numerics: `transmissibility` evaluates the *cancelled* rational form (the series and
 type I mounts carry a removable pole/zero at s = 0, the rigid drift of the mass and the
@@ -19,18 +28,21 @@ from __future__ import annotations
 
 from dataclasses import dataclass, asdict
 from types import MappingProxyType
-from typing import Mapping, Optional
+from typing import Callable, Mapping, Optional
 
 import numpy as np
 
 from . import parameters as _parameters
 
-MOUNTS = ("parallel", "series", "typeI", "typeII")
+#: The mounts whose k(s) and T(s) are written out by hand below (the check's scope).
+HAND_WRITTEN = ("parallel", "series", "typeI", "typeII", "typeIII")
 
-#: Defaults from Tables 1 and 2 of the article (SI units: kg, N/m, N s/m).
-DEFAULTS: Mapping[str, float] = _parameters.DEFAULTS
+#: The article's values, Tables 1 and 2 (SI units: kg, N/m, N s/m).
+ARTICLE_VALUES: Mapping[str, float] = MappingProxyType(
+    {"M": 250.0, "K": 16000.0, "C": 1000.0, "Cd": 1000.0, "Kd": 8000.0})
 
-#: The parameter sweeps plotted in the article (Tables 1 and 2), per mount.
+#: The parameter sweeps plotted in the article (Tables 1 and 2), per mount: the default
+#: study of `python -m mountfmi sweep`.
 ARTICLE_SWEEPS: Mapping[str, Mapping[str, tuple]] = MappingProxyType({
     "parallel": {"C": (400.0, 1000.0, 2000.0)},
     "series": {"C": (400.0, 1000.0, 2000.0)},
@@ -41,7 +53,7 @@ ARTICLE_SWEEPS: Mapping[str, Mapping[str, tuple]] = MappingProxyType({
 
 def parameters_of(mount: str) -> tuple:
     """Names of the parameters the mount uses, e.g. ("M", "K", "C", "Kd")."""
-    return tuple(_parameters.table_of(mount, MOUNTS))
+    return tuple(_parameters.table_of(mount, HAND_WRITTEN))
 
 
 def validate_parameters(mount: str, **params) -> dict:
@@ -49,7 +61,7 @@ def validate_parameters(mount: str, **params) -> dict:
     and > 0, names known. Zero Cd or Kd is rejected too: those limits are the series
     mount, use it instead. Returns a dict of float or float arrays (arrays are kept for
     broadcasting)."""
-    return _parameters.check(mount, params, models=MOUNTS, arrays=True)
+    return _parameters.check(mount, params, models=HAND_WRITTEN, arrays=True)
 
 
 # --------------------------------------------------------------------------- k(s), T(s)
@@ -67,11 +79,14 @@ def dynamic_stiffness(mount: str, s, **params):
         Cd = p["Cd"]
         return (K + Cd * s) * C * s / (K + (Cd + C) * s)
     Kd = p["Kd"]
+    if mount == "typeIII":
+        Cd = p["Cd"]
+        return (K + Cd * s) * (Kd + C * s) / (K + Cd * s + Kd + C * s)
     return K * (Kd + C * s) / (K + Kd + C * s)
 
 
 def static_stiffness(mount: str, **params):
-    """k(0): K (parallel), 0 (series, type I: a Maxwell chain), K Kd/(K+Kd) (type II)."""
+    """k(0): K (parallel), 0 (series, type I: a Maxwell chain), K Kd/(K+Kd) (type II, III)."""
     p = validate_parameters(mount, **params)
     K = p["K"]
     if mount == "parallel":
@@ -90,6 +105,10 @@ def _coefficients(mount: str, p: dict):
     M, K, C = p["M"], p["K"], p["C"]
     if mount == "parallel":
         return [C, K], [M, C, K]
+    if mount == "typeIII":
+        Cd, Kd = p["Cd"], p["Kd"]
+        return ([Cd * C, K * C + Cd * Kd, K * Kd],
+                [M * (Cd + C), M * (K + Kd) + Cd * C, K * C + Cd * Kd, K * Kd])
     if mount == "series":
         return [C * K], [M * C, M * K, C * K]
     if mount == "typeI":
@@ -115,7 +134,8 @@ def tf_polynomials(mount: str, **params):
     """(num, den) of the cancelled T(s) as 1-D float arrays (scalar parameters only).
 
     Ready for scipy.signal (lti, freqs, lsim). Orders num/den: parallel 1/2, series 0/2,
-    type I 1/2 (one of its three states cancels: the rigid drift), type II 1/3.
+    type I 1/2 (one of its three states cancels: the rigid drift), type II 1/3,
+    type III 2/3.
     """
     p = validate_parameters(mount, **params)
     if any(np.ndim(v) for v in p.values()):
@@ -200,17 +220,20 @@ def T2e_II(s, M, K, C, Kd):
 
 
 ARTICLE_EQUATIONS = {"parallel": T1, "series": T2, "typeI": T2e_I, "typeII": T2e_II}
+#: Where each of the article's transmissibilities is (figure titles).
+ARTICLE_EQUATION_NUMBERS = {"parallel": "Eq. 6", "series": "Eq. 7", "typeI": "Eq. 14",
+                            "typeII": "Eq. 15"}
 
 
 # ------------------------------------------------------------------- scalar landmarks
 
-def natural_frequency_hz(M=DEFAULTS["M"], K=DEFAULTS["K"]):
+def natural_frequency_hz(M=ARTICLE_VALUES["M"], K=ARTICLE_VALUES["K"]):
     """Undamped natural frequency sqrt(K/M)/(2 pi): 1.273 Hz for the article's values."""
     validate_parameters("parallel", M=M, K=K)
     return np.sqrt(np.asarray(K, float) / M) / (2 * np.pi)
 
 
-def series_peak_free_limit(M=DEFAULTS["M"], K=DEFAULTS["K"]):
+def series_peak_free_limit(M=ARTICLE_VALUES["M"], K=ARTICLE_VALUES["K"]):
     """Largest C with |T2| <= 1 at every frequency: sqrt(M K / 2) (1414 N s/m here).
 
     |T2|^2 <= 1  <=>  w^2 (M^2 C^2 w^2 + M^2 K^2 - 2 M K C^2) >= 0 for all w.
@@ -219,7 +242,7 @@ def series_peak_free_limit(M=DEFAULTS["M"], K=DEFAULTS["K"]):
     return np.sqrt(np.asarray(M, float) * K / 2.0)
 
 
-def crossover_frequency_hz(M=DEFAULTS["M"], K=DEFAULTS["K"]):
+def crossover_frequency_hz(M=ARTICLE_VALUES["M"], K=ARTICLE_VALUES["K"]):
     """Parallel mount |T1| = 1 at sqrt(2) f_n, whatever C (|K + jCw| = |K - Mw^2 + jCw|)."""
     return np.sqrt(2.0) * natural_frequency_hz(M, K)
 
@@ -316,25 +339,31 @@ def curve_features(freq_hz, magnitude) -> CurveFeatures:
 
 def exact_features(mount: str, fmin: float = 0.01, fmax: float = 100.0,
                    **params) -> CurveFeatures:
-    """The same features from the closed form, to solver precision.
-
-    A dense log grid brackets each local maximum and the crossing; maxima are then
-    refined with minimize_scalar (bounded, on -|T| against log f) and the crossing with
-    brentq on |T| - 1. Scalar parameters only.
-    """
+    """`exact_features_of` the hand-written closed form of `mount` (scalar parameters)."""
     p = validate_parameters(mount, **params)
     if any(np.ndim(v) for v in p.values()):
         raise ValueError("exact_features needs scalar parameters")
+    return exact_features_of(lambda f: transmissibility(mount, f, **p), fmin, fmax)
+
+
+def exact_features_of(T: Callable, fmin: float = 0.01, fmax: float = 100.0) -> CurveFeatures:
+    """The features of `curve_features` from an exact T(f) (f in Hz -> complex, numpy
+    arrays in and out; e.g. a catalogue mount's transmissibility), to solver precision.
+
+    A dense log grid brackets each local maximum and the crossing; maxima are then
+    refined with minimize_scalar (bounded, on -|T| against log f) and the crossing with
+    brentq on |T| - 1.
+    """
     if not (0 < fmin < fmax):
         raise ValueError("need 0 < fmin < fmax")
 
     from scipy import optimize  # lazily: 0.4 s of import a sweep worker rarely needs
 
     def mag_x(xx):
-        return float(np.abs(transmissibility(mount, np.exp(xx), **p)))
+        return float(np.abs(T(np.exp(xx))))
 
     x = np.linspace(np.log(fmin), np.log(fmax), 4001)
-    m = np.abs(transmissibility(mount, np.exp(x), **p))
+    m = np.abs(T(np.exp(x)))
     peaks = []
     for i in _local_maxima(m):
         r = optimize.minimize_scalar(lambda xx: -mag_x(xx), bounds=(x[i - 1], x[i + 1]),

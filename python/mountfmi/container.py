@@ -34,12 +34,12 @@ from typing import Mapping, Sequence
 import attrs
 import fmpy
 
-__all__ = ["ContainerError", "QUARTER_CAR_CONNECTIONS", "QUARTER_CAR_OUTPUTS", "MOUNT_FMUS",
+from . import mounts
+
+__all__ = ["ContainerError", "QUARTER_CAR_CONNECTIONS", "QUARTER_CAR_OUTPUTS",
            "build_container", "quarter_car_container", "reference_loop", "container_available"]
 
 REPO = Path(__file__).resolve().parents[2]
-MOUNT_FMUS = {"parallel": "ParallelMount", "series": "SeriesMount", "typeI": "ExtendedSeriesTypeI",
-              "typeII": "ExtendedSeriesTypeII", "typeIII": "ExtendedSeriesTypeIII"}
 QUARTER_CAR_CONNECTIONS = (("base.s", "mount.s_a"), ("base.v", "mount.v_a"),
                            ("body.s", "mount.s_b"), ("body.v", "mount.v_b"),
                            ("mount.f_b", "body.f"))
@@ -234,14 +234,17 @@ def quarter_car_container(out_path: str | os.PathLike, mount: str = "series",
                           fmi_version: int = 2, component_fmi_version: int | None = None) -> Path:
     """The stitched quarter car as one container FMU.
 
-    `fmu_dir` holds BaseExcitation.fmu, Body.fmu and the mount FMU (default fmus/, or
-    fmus/fmi3/ for FMI 3 components); `fmi_version` is the container's own FMI version.
-    `parameters` use the container names ("mount.K", "body.M", "base.frequency"...)."""
-    if mount not in MOUNT_FMUS:
-        raise ContainerError(f"unknown mount {mount!r}; expected one of {', '.join(MOUNT_FMUS)}")
+    `mount` is a mount of the catalogue (mountfmi.mounts); `fmu_dir` holds its stitched
+    FMUs -- base excitation, force element and body (default fmus/, or fmus/fmi3/ for FMI
+    3 components); `fmi_version` is the container's own FMI version. `parameters` use
+    the container names ("mount.K", "body.M", "base.frequency"...)."""
     d = _fmu_dir(fmu_dir, component_fmi_version or fmi_version)
-    components = {"base": d / "BaseExcitation.fmu", "mount": d / f"{MOUNT_FMUS[mount]}.fmu",
-                  "body": d / "Body.fmu"}
+    try:
+        base, element, body = mounts.get(mount, d).fmus("stitched")
+    except mounts.CatalogueError as exc:
+        raise ContainerError(str(exc)) from None
+    components = {"base": d / f"{base}.fmu", "mount": d / f"{element}.fmu",
+                  "body": d / f"{body}.fmu"}
     return build_container(out_path, components, QUARTER_CAR_CONNECTIONS, QUARTER_CAR_OUTPUTS,
                            step, parameters, fmi_version, model_name=f"QuarterCarContainer_{mount}",
                            description=f"Stitched quarter car with the {mount} mount: "

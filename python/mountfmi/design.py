@@ -39,7 +39,7 @@ from typing import Mapping, Optional, Sequence
 
 import numpy as np
 
-from . import comfort, static, twomass
+from . import comfort, mounts, static, twomass
 from .excitation import ISO8608_GD0, ISO8608Road
 
 __all__ = ["DEFAULT_C", "DEFAULT_KD", "ARTICLE_POINTS", "DesignPoint", "DesignStudy",
@@ -141,7 +141,7 @@ def pareto_front(x: Sequence[float], y: Sequence[float]) -> np.ndarray:
 
 def _fmu_frf(mount: str, fmu_dir: Path, params: Mapping[str, float]):
     from . import fmu
-    path = fmu_dir / f"{twomass.FMU_NAMES[mount]}.fmu"
+    path = fmu_dir / f"{twomass.fmu_name(mount)}.fmu"
     return comfort.frf_from_linearization(fmu.linearize(path, dict(params)))
 
 
@@ -199,7 +199,7 @@ def run_study(road_class: str = "C", speed: float = 20.0, C_values: Sequence[flo
 def _cross_check(study: DesignStudy, road, fmu_dir: Path, points: int) -> dict:
     """The other FRF source at the article's points: max relative difference."""
     other = "fmu" if study.source == "closed-form" else "closed-form"
-    missing = [n for n in sorted(set(twomass.FMU_NAMES[m] for m, _, _ in ARTICLE_POINTS))
+    missing = [n for n in sorted(set(twomass.fmu_name(m) for m, _, _ in ARTICLE_POINTS))
                if not (fmu_dir / f"{n}.fmu").is_file()]
     if other == "fmu" and missing:
         return {"against": "linearised FMUs", "done": False,
@@ -549,7 +549,9 @@ def register_cli(subparsers) -> None:
         description="Grid over C (parallel, series) and C x Kd (type II) on the two-mass "
                     "quarter car on an ISO 8608 road: weighted RMS acceleration (ISO 2631-1 "
                     "Wk), static sag, RMS travel and tyre load, Pareto fronts; writes "
-                    "design.csv, design.png, summary.md.",
+                    "design.csv, design.png, summary.md. The mounts' k(s) are the exact ones "
+                    "the catalogue holds; two-mass FMUs (--source fmu) for: "
+                    f"{mounts.help_list(role='twoMassQuarterCar')}.",
         epilog=_EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--road-class", default="C", metavar="A-H",
                    help="ISO 8608 road class (default C). Example: --road-class D")
@@ -572,7 +574,8 @@ def register_cli(subparsers) -> None:
                    help="frequency responses from the closed forms (default) or the "
                         "linearised two-mass FMUs")
     p.add_argument("--fmu-dir", default=None, metavar="DIR",
-                   help="folder with the TwoMassQuarterCar*.fmu (default: fmus/)")
+                   help="folder with the two-mass FMUs of parallel, series and typeII "
+                        "(default: fmus/)")
     p.add_argument("--out", default=None, metavar="DIR",
                    help="output folder, new or empty (default results/design-YYYYmmdd-HHMMSS)")
     p.add_argument("--no-plots", action="store_true", help="skip design.png")
@@ -630,8 +633,8 @@ def _cmd_design(args) -> int:
     if args.source == "fmu":
         from .experiment import default_fmu_dir
         d = fmu_dir or default_fmu_dir()
-        missing = [n for n in ("TwoMassQuarterCarParallel", "TwoMassQuarterCarSeries",
-                               "TwoMassQuarterCarTypeII") if not (d / f"{n}.fmu").is_file()]
+        need = dict.fromkeys(twomass.fmu_name(m) for m, _, _ in ARTICLE_POINTS)
+        missing = [n for n in need if not (d / f"{n}.fmu").is_file()]
         if missing:
             raise UsageError(f"design: --source fmu needs {', '.join(m + '.fmu' for m in missing)} "
                              f"in {d}; build them with python -m mountfmi build "

@@ -4,9 +4,13 @@
     print(res.table()); plot_fit(res, "fit.png")
 
 frf is an `estimate.FRF` (from `mountfmi.measured.read_csv` / `read_uff`, or a virtual
-test of `mountfmi.rig`). Models:
+test of `mountfmi.rig`). Models (`models()`):
 
-    parallel, series, typeI, typeII   closed forms of mountfmi.closedform (M, K, C, Cd, Kd)
+    every mount of the catalogue      its exact T(s), derived by the exporter from the
+    (parallel, series, typeI, ...)    mount's equations (mountfmi.mounts), with the
+                                      parameters its FMUs declare (M, K, C, Cd, Kd...);
+                                      a mount that is not linear has none and is refused
+                                      (fit its FMU's linearisation with model "fmu")
     rig-parallel, rig-series          the rig's modules with the Prony pad (mountfmi.rig:
                                       M, K, k_pad and the pad's g_*, tau_*)
     fmu                               any FMU, linearised through its directional
@@ -62,18 +66,31 @@ from typing import Mapping, Optional, Sequence
 import numpy as np
 from scipy import optimize, stats
 
-from . import closedform as cf
+from . import mounts
 from . import parameters
 from . import rig as rig_mod
 from .estimate import FRF
 
-__all__ = ["MODELS", "COVARIANCES", "FMUModel", "coherence_weights", "window_inflation",
+__all__ = ["models", "COVARIANCES", "FMUModel", "coherence_weights", "window_inflation",
            "FitResult", "fit", "model_response", "parameters_of", "default_fit", "plot_fit",
            "write_fit_csv", "register_cli"]
 
-CLOSED = tuple(cf.MOUNTS)
-RIG = ("rig-parallel", "rig-series")
-MODELS = CLOSED + RIG + ("fmu",)
+
+
+def _closed(fmu_dir=None) -> tuple:
+    """The catalogue's mounts (fitted through their exact transfer functions)."""
+    return mounts.names(fmu_dir)
+
+
+def _rig_models(fmu_dir=None) -> tuple:
+    return tuple(f"rig-{c}" for c in rig_mod.configs(fmu_dir))
+
+
+def models(fmu_dir=None) -> tuple:
+    """Every model `fit` takes: the catalogue's mounts, the rig modules, "fmu"."""
+    return _closed(fmu_dir) + _rig_models(fmu_dir) + ("fmu",)
+
+
 _RIG_PARAMS = ("M", "K", "k_pad", *rig_mod.PAD_SHAPE)
 COH_CAP = 1.0 - 1e-6
 COVARIANCES = ("auto", "iid", "window", "hac")
@@ -130,31 +147,32 @@ class FMUModel:
 
 def parameters_of(model: str, fmu: Optional[FMUModel] = None) -> tuple:
     """Names of the parameters a model takes."""
-    if model in CLOSED:
-        return tuple(cf.parameters_of(model))
-    if model in RIG:
+    if model in _closed():
+        return mounts.get(model).names
+    if model in _rig_models():
         return _RIG_PARAMS
     if model == "fmu":
         if fmu is None:
             raise ValueError("model 'fmu' needs an FMUModel (fmu=...)")
         return tuple(fmu.parameters())
-    raise ValueError(f"unknown model {model!r}; expected one of {', '.join(MODELS)}")
+    raise ValueError(f"unknown model {model!r}; expected one of {', '.join(models())}")
 
 
 def default_fit(model: str) -> tuple:
     """What is fitted unless told: every mount parameter but M (closed forms), K and k_pad
     (rig models: the pad's shape g_*, tau_* stays)."""
-    if model in CLOSED:
-        return tuple(n for n in cf.parameters_of(model) if n != "M")
-    if model in RIG:
+    if model in _closed():
+        m = mounts.get(model)
+        return tuple(p.name for p in m.mount_parameters)
+    if model in _rig_models():
         return ("K", "k_pad")
     raise ValueError("model 'fmu' needs the parameters to fit named explicitly")
 
 
 def _defaults(model: str, fmu: Optional[FMUModel]) -> dict:
-    if model in CLOSED:
-        return {n: float(cf.DEFAULTS[n]) for n in cf.parameters_of(model)}
-    if model in RIG:
+    if model in _closed():
+        return {n: float(v) for n, v in mounts.get(model).defaults.items()}
+    if model in _rig_models():
         return {n: float(rig_mod.DEFAULTS[n]) for n in _RIG_PARAMS}
     return fmu.parameters()
 
@@ -164,13 +182,13 @@ def model_response(model: str, freq_hz, params: Mapping[str, float], s_real: flo
     """Complex T(s_real + j 2 pi f) of a model at the full parameter set `params`."""
     f = np.asarray(freq_hz, float)
     s = s_real + 2j * np.pi * f
-    if model in CLOSED:
-        return cf.transmissibility_s(model, s, **params)
-    if model in RIG:
+    if model in _closed():
+        return mounts.get(model).transmissibility_s(s, **params)
+    if model in _rig_models():
         return rig_mod.transmissibility_s(model.split("-", 1)[1], s, **params)
     if model == "fmu":
         return fmu.response(f, s_real, params)
-    raise ValueError(f"unknown model {model!r}; expected one of {', '.join(MODELS)}")
+    raise ValueError(f"unknown model {model!r}; expected one of {', '.join(models())}")
 
 
 @dataclass(frozen=True, eq=False)
@@ -312,20 +330,31 @@ def _hac_covariance(J, r, nf: int, lag: int, Binv):
 
 
 def _guess(model: str, names, base: dict, f, H) -> dict:
-    """Start values from the peak of |T| (closed forms); the defaults otherwise."""
+    """Start values from the peak of |T| (the catalogue's mounts); the defaults otherwise.
+
+    The peak gives a stiffness K0 = M w_p^2: every stiffness (a parameter in N/m) starts
+    there, every damping (N.s/m) at K0 / w_p -- at a damping ratio of 0.2 instead for a
+    mount whose k(s) is a polynomial (spring and damper side by side, no internal node:
+    the parallel mount) -- and a sub-mount damper Cd at a fifth of C."""
     g = dict(base)
-    if model not in CLOSED:
+    if model not in _closed():
         return g
-    M = base["M"]
+    m = mounts.get(model)
+    body = m.body_parameters[0].name
+    M = base[body]
     fp = f[int(np.argmax(np.abs(H)))]
     wp = 2 * np.pi * fp
     K0 = M * wp**2
-    guess = {"K": K0, "C": (2 * 0.2 * math.sqrt(K0 * M)) if model == "parallel" else K0 / wp,
-             "Kd": K0}
-    guess["Cd"] = 0.2 * guess["C"]
+    side_by_side = m.stiffness_transfer is not None and len(m.stiffness_transfer["denominator"]) == 1
+    damping = (2 * 0.2 * math.sqrt(K0 * M)) if side_by_side else K0 / wp
+    units = {p.name: p.unit for p in m.parameters}
     for n in names:
-        if n in guess:
-            g[n] = guess[n]
+        if n == "Cd":
+            g[n] = 0.2 * damping
+        elif units.get(n) == "N/m":
+            g[n] = K0
+        elif units.get(n) == "N.s/m":
+            g[n] = damping
     return g
 
 
@@ -338,8 +367,14 @@ def fit(measured: FRF, model: str = "typeII", fit: Optional[Sequence[str]] = Non
         hac_lag: Optional[int] = None, smooth_bins: int = 9) -> FitResult:
     """Least-squares fit of `fit` parameters of `model` to the measured FRF (see module doc)."""
     t0 = time.perf_counter()
-    if model not in MODELS:
-        raise ValueError(f"unknown model {model!r}; expected one of {', '.join(MODELS)}")
+    if model not in models():
+        raise ValueError(f"unknown model {model!r}; expected one of {', '.join(models())}")
+    if model in _closed() and mounts.get(model).no_closed_form:
+        m = mounts.get(model)
+        raise ValueError(f"{m.no_closed_form}: there is no exact T(s) to fit; fit the "
+                         f"linearisation of its FMU instead (--mount fmu --fmu "
+                         f"fmus/{m.quarter_car}.fmu --input s_base --output s_body "
+                         "--reference '')")
     if model == "fmu" and fmu is None:
         raise ValueError("model 'fmu' needs fmu=FMUModel(path, input, output, reference)")
     allowed = parameters_of(model, fmu)
@@ -355,12 +390,18 @@ def fit(measured: FRF, model: str = "typeII", fit: Optional[Sequence[str]] = Non
     if model != "fmu" and "M" in names:
         raise ValueError("M cannot be fitted: a transmissibility depends on the mount "
                          "parameters only through k(s)/M; fix M and fit the others")
+    if model in _closed():
+        body = [p.name for p in mounts.get(model).body_parameters if p.name in names]
+        if body:
+            raise ValueError(f"{body[0]} cannot be fitted: a transmissibility depends on "
+                             "the mount parameters only through k(s)/M; fix it and fit "
+                             "the others")
     if covariance not in COVARIANCES:
         raise ValueError(f"covariance must be one of {', '.join(COVARIANCES)}")
     if weighting not in ("coherence", "none"):
         raise ValueError("weighting must be 'coherence' or 'none'")
     base = _defaults(model, fmu)
-    if model in RIG and not (fixed and "M" in fixed):
+    if model in _rig_models() and not (fixed and "M" in fixed):
         base["M"] = rig_mod.DEFAULTS["M"]
     limits = {n: parameters.Limit() for n in allowed}     # every parameter > 0
     for src, what in ((fixed or {}, "fixed"), (initial or {}, "initial")):
@@ -563,13 +604,23 @@ def register_cli(sub) -> None:
     p = sub.add_parser(
         "fit", help="fit mount parameters to a measured transmissibility (CSV or UFF 58)",
         description="Least-squares fit (log-magnitude + phase residuals, coherence weights) "
-                    "of a mount model to a measured transmissibility, with 95 %% confidence "
-                    "intervals. Example: python -m mountfmi fit --measured results/rig-x/"
+                    "of a mount model to a measured transmissibility, with 95 % confidence "
+                    "intervals. Models: the catalogue's mounts "
+                    f"({mounts.help_list()}, each through the exact T(s) derived from its "
+                    "equations), the rig modules (rig-<mount>) and fmu (any FMU, "
+                    "linearised). Example: python -m mountfmi fit --measured results/rig-x/"
                     "rig-series.csv --mount typeII --set M=0.285")
     p.add_argument("--measured", required=True, metavar="FILE",
                    help="CSV (frequency, magnitude, phase[, coherence]) or UFF (.uff/.unv) file")
-    p.add_argument("--mount", default="typeII", metavar="|".join(MODELS),
-                   help="model to fit (default typeII)")
+    try:
+        choices = "|".join(models())
+    except mounts.CatalogueError:
+        choices = "MODEL"
+    p.add_argument("--mount", default="typeII", metavar=choices,
+                   help="model to fit: a mount of the catalogue "
+                        f"({mounts.help_list()}), rig-<mount> (the rig modules: "
+                        f"{mounts.help_list(role='rig')}) or fmu (default typeII). "
+                        "Example: --mount typeI")
     p.add_argument("--fit", default=None, metavar="NAMES",
                    help="comma-separated parameters to fit (default: all but M; rig models "
                         "K,k_pad). Example: --fit K,C,Kd")
@@ -602,8 +653,8 @@ def _cmd_fit(args) -> int:
     from .cli import UsageError
     from . import measured as meas
     try:
-        if args.mount not in MODELS:
-            raise ValueError(f"--mount {args.mount!r}: expected one of {', '.join(MODELS)}")
+        if args.mount not in models():
+            raise ValueError(f"--mount {args.mount!r}: expected one of {', '.join(models())}")
         fmu_model = None
         if args.mount == "fmu":
             if not args.fmu:

@@ -2,10 +2,17 @@
 
 Why one place: closedform, experiment, static, sweep, twomass, fit, rig and
 cosim.quarter_car() used to check parameters each in its own way. Here the limits are a
-table -- per model, parameter name -> Limit (default, unit, admissible range) -- so a
-catalogue read from the FMUs' model descriptions (start, unit, min, max) can fill it
-later without new code: `check` knows no mount, only tables. Callers keep their own
-words where they have them (`messages`), and their own exception class (`error`).
+table -- per model, parameter name -> Limit (default, unit, admissible range) -- and
+`check` knows no mount, only tables. The table of a mount is filled from the catalogue
+(mountfmi.mounts): the parameters its FMUs' model descriptions declare, with their start
+values, units and min/max. Callers keep their own words where they have them
+(`messages`), and their own exception class (`error`).
+
+From a modelDescription's min/max to a Limit: the value must be <= max, and >= min --
+except that a declared min of 0 (a spring, a damper, a mass: the FMUs say min=0) is
+excluded, value > 0: an element of zero stiffness or damping is a different mount (zero
+Cd of type I is the series mount) and is studied as that one. A parameter without a
+declared min may take any finite value.
 """
 from __future__ import annotations
 
@@ -16,7 +23,9 @@ from typing import Mapping, Optional, Sequence
 
 import numpy as np
 
-__all__ = ["Limit", "MOUNTS", "DEFAULTS", "MESSAGES", "table_of", "any_mount", "check"]
+from . import mounts as _mounts
+
+__all__ = ["Limit", "MESSAGES", "limit_of", "table_of", "any_mount", "defaults", "check"]
 
 
 @dataclass(frozen=True)
@@ -29,10 +38,13 @@ class Limit:
     low: float = 0.0
     closed: bool = False
     high: float = math.inf
+    description: str = ""
 
     @property
     def bound(self) -> str:
         """The range in words, e.g. "> 0" or ">= 0"."""
+        if self.low == -math.inf:
+            return "finite" if self.high == math.inf else f"<= {self.high:g}"
         text = f"{'>=' if self.closed else '>'} {self.low:g}"
         return text if self.high == math.inf else f"{text} and <= {self.high:g}"
 
@@ -43,36 +55,35 @@ class Limit:
         return bool(np.all(above) and np.all(v <= self.high))
 
 
-# The article's Tables 1 and 2 (SI units). Zero Cd or Kd is outside the range: those
-# limits are the series mount, to be studied as that mount.
-_M = Limit(250.0, "kg")
-_K = Limit(16000.0, "N/m")
-_C = Limit(1000.0, "N s/m")
-_CD = Limit(1000.0, "N s/m")
-_KD = Limit(8000.0, "N/m")
-
-#: Each mount's parameters (with the body mass M of its quarter car), in their order.
-MOUNTS: Mapping[str, Mapping[str, Limit]] = MappingProxyType({
-    "parallel": MappingProxyType({"M": _M, "K": _K, "C": _C}),
-    "series": MappingProxyType({"M": _M, "K": _K, "C": _C}),
-    "typeI": MappingProxyType({"M": _M, "K": _K, "C": _C, "Cd": _CD}),
-    "typeII": MappingProxyType({"M": _M, "K": _K, "C": _C, "Kd": _KD}),
-    "typeIII": MappingProxyType({"M": _M, "K": _K, "C": _C, "Cd": _CD, "Kd": _KD}),
-})
+def limit_of(p: "_mounts.Parameter") -> Limit:
+    """The Limit of a catalogue parameter (see the module docstring)."""
+    low = -math.inf if p.min is None else p.min
+    return Limit(p.start, p.unit, low, not (p.min == 0), math.inf if p.max is None else p.max,
+                 p.description)
 
 
-def any_mount() -> dict:
-    """Every name some mount takes, with its limit (first mount's, in table order)."""
-    out: dict = {}
-    for spec in MOUNTS.values():
-        for name, lim in spec.items():
-            out.setdefault(name, lim)
-    return out
+_TABLES: dict = {}
 
 
-#: Default of every mount parameter by name (M, K, C, Cd, Kd).
-DEFAULTS: Mapping[str, float] = MappingProxyType(
-    {name: lim.default for name, lim in any_mount().items()})
+def _table(mount: "_mounts.Mount") -> Mapping[str, Limit]:
+    key = id(mount)
+    hit = _TABLES.get(key)
+    if hit is None or hit[0] is not mount:
+        hit = (mount, MappingProxyType({p.name: limit_of(p) for p in mount.parameters}))
+        _TABLES[key] = hit
+    return hit[1]
+
+
+def any_mount(fmu_dir=None) -> dict:
+    """Every name some mount of the catalogue takes, with its limit (the first mount's,
+    in catalogue order)."""
+    return {name: limit_of(p) for name, p in _mounts.catalogue(fmu_dir).all_parameters().items()}
+
+
+def defaults(fmu_dir=None) -> dict:
+    """Default of every mount parameter by name (the modelDescriptions' start values)."""
+    return {name: lim.default for name, lim in any_mount(fmu_dir).items()}
+
 
 #: Default wording (closedform's); placeholders: model, choices, name, allowed, value,
 #: bound.
@@ -87,23 +98,29 @@ MESSAGES: Mapping[str, str] = MappingProxyType({
 
 
 def table_of(model: str, models: Optional[Sequence[str]] = None, messages=None,
-             error=ValueError) -> Mapping[str, Limit]:
-    """The parameter table of `model`, one of `models` (default: every key of MOUNTS)."""
-    choices = tuple(MOUNTS) if models is None else tuple(models)
-    if model not in choices or model not in MOUNTS:
+             error=ValueError, fmu_dir=None) -> Mapping[str, Limit]:
+    """The parameter table of mount `model` from the catalogue of `fmu_dir` (default
+    fmus/), the quarter car's: M and the mount's own; `models` restricts the names
+    accepted (default: every mount of the catalogue)."""
+    cat = _mounts.catalogue(fmu_dir)
+    choices = cat.names if models is None else tuple(m for m in models if m in cat)
+    if model not in choices:
         msg = {**MESSAGES, **(messages or {})}["model"]
-        raise error(msg.format(model=model, choices=", ".join(choices)))
-    return MOUNTS[model]
+        kind = _mounts.UnknownMount if error is ValueError else error   # still a ValueError
+        raise kind(msg.format(model=model, choices=", ".join(choices)))
+    return _table(cat[model])
 
 
 def check(model: str, params: Optional[Mapping] = None, *,
           table: Optional[Mapping[str, Limit]] = None,
           models: Optional[Sequence[str]] = None, defaults: bool = True,
           arrays: bool = False, values: bool = True,
-          messages: Optional[Mapping[str, str]] = None, error=ValueError) -> dict:
+          messages: Optional[Mapping[str, str]] = None, error=ValueError,
+          fmu_dir=None) -> dict:
     """`params` checked against the model's table; a new dict of floats in table order.
 
-    table: the table to check against (default: table_of(model, models)); when given,
+    table: the table to check against (default: table_of(model, models, fmu_dir=fmu_dir),
+    the catalogue's); when given,
     `model` only names the model in messages. defaults: fill the names not given from the
     table (a name whose default is None is then required); False checks only what is
     given. arrays: values may be arrays (kept, for broadcasting); otherwise each must
@@ -114,7 +131,7 @@ def check(model: str, params: Optional[Mapping] = None, *,
     value that is not a number, not finite or outside its limit, a required name missing.
     """
     msg = {**MESSAGES, **(messages or {})}
-    spec = table_of(model, models, msg, error) if table is None else table
+    spec = table_of(model, models, msg, error, fmu_dir) if table is None else table
     params = dict(params or {})
     allowed = ", ".join(spec)
     for name in params:

@@ -40,9 +40,10 @@ def bode_figure(results, path, title: str = "") -> dict:
                     linestyle="-", linewidth=0.8, alpha=0.6, label=f"{label}: {params}")
         ax_p.semilogx(r.frequency_hz, r.phase_deg, color=c, marker=mark, markersize=3,
                       linestyle="-", linewidth=0.8, alpha=0.6, label=label)
+        if r.closed_form is None and r.info.get("no_closed_form"):
+            ax_m.plot([], [], " ", label=r.info["no_closed_form"])   # said in the legend
         if r.closed_form is not None:
-            src = r.info.get("closed_form_source", "closed form")
-            ref = "closed form" if src.startswith("closedform") else "linearisation"
+            ref = "closed form"
             ax_m.loglog(r.frequency_hz, r.closed_form_magnitude, color=c, linestyle="--",
                         linewidth=1.5, zorder=3, label=f"{r.mount} {ref}")
             ax_p.semilogx(r.frequency_hz, r.closed_form_phase_deg, color=c, linestyle="--",

@@ -18,8 +18,8 @@ import numpy as np
 from fmpy.util import read_csv, validate_result, write_csv
 
 __all__ = ["REFERENCE_DIR", "RTOL", "ATOL", "inputs_for", "simulate", "write_references",
-           "compare", "Deviation", "register_cli", "CURVES", "curve", "write_curve_references",
-           "compare_curve"]
+           "compare", "Deviation", "register_cli", "curves", "curve", "write_curve_references",
+           "compare_curve", "write_build_references"]
 
 REPO = Path(__file__).resolve().parents[2]
 REFERENCE_DIR = REPO / "tests" / "regression" / "references"
@@ -150,17 +150,29 @@ def _plot(model: str, ref, res, names, plot_dir: Path) -> Path:
 
 
 def register_cli(sub):
+    from . import mounts
     p = sub.add_parser("references", help="regenerate the regression references",
                        description="Simulate every FMU in fmus/ and write tests/regression/"
                                    "references/<Model>_ref.csv, _in.csv, _ref.opt. Refuses to "
                                    "overwrite existing references unless --overwrite is given. "
+                                   "`python -m mountfmi build` regenerates the references of "
+                                   "the FMUs it builds into fmus/ by itself. With --curves also "
+                                   "the transmissibility curves of every mount of the catalogue "
+                                   f"({mounts.help_list()}). "
                                    "Example: python -m mountfmi references --overwrite Body")
-    p.add_argument("models", nargs="*", help="FMU names (default: all)")
-    p.add_argument("--overwrite", action="store_true", help="replace existing references")
-    p.add_argument("--fmu-dir", default=str(FMU_DIR))
-    p.add_argument("--out", default=str(REFERENCE_DIR))
+    p.add_argument("models", nargs="*",
+                   help="FMU names, e.g. Body QuarterCarSeries (default: every FMU in --fmu-dir)")
+    p.add_argument("--overwrite", action="store_true",
+                   help="replace existing references (without it an existing reference is "
+                        "an error, nothing is written)")
+    p.add_argument("--fmu-dir", default=str(FMU_DIR), metavar="DIR",
+                   help=f"folder with the FMI 2 FMUs to simulate (default {FMU_DIR})")
+    p.add_argument("--out", default=str(REFERENCE_DIR), metavar="DIR",
+                   help=f"folder to write the references into (default {REFERENCE_DIR}; the "
+                        "curves go to its transmissibility/ subfolder)")
     p.add_argument("--curves", action="store_true",
-                   help="also the reference transmissibility curves (monolithic and stitched)")
+                   help="also the reference transmissibility curves: every mount's monolithic "
+                        "multisine and stitched stepped-sine curve")
     p.set_defaults(func=_cmd)
 
 
@@ -186,10 +198,20 @@ def _cmd(args) -> int:
 
 CURVE_DIR = REFERENCE_DIR / "transmissibility"
 CURVE_RTOL = 1e-6  # relative to |T| at each frequency; phase: CURVE_RTOL radians
-CURVES = (  # (mount, assembly, method, frequency grid)
-    *((m, "monolithic", "multisine", (0.1, 100.0, 200)) for m in ("parallel", "series", "typeI", "typeII")),
-    *((m, "stitched", "stepped-sine", (0.5, 20.0, 8)) for m in ("parallel", "series")),
-)
+MONOLITHIC_CURVE = ("monolithic", "multisine", (0.1, 100.0, 200))
+STITCHED_CURVE = ("stitched", "stepped-sine", (0.5, 20.0, 8))
+
+
+def curves(fmu_dir: Path = FMU_DIR, only=None) -> list:
+    """(mount, assembly, method, frequency grid) of every reference curve: each mount of
+    the catalogue (mountfmi.mounts) with a quarter-car FMU as a monolithic multisine, then
+    each with a force element as a stitched stepped sine (`only`: these mounts)."""
+    from . import mounts
+    cat = mounts.catalogue(fmu_dir)
+    pick = [m for m in cat if only is None or m.name in only]
+    return ([(m.name, *MONOLITHIC_CURVE) for m in pick if m.quarter_car]
+            + [(m.name, *STITCHED_CURVE) for m in pick
+               if m.force_element and cat.roles.get("body") and cat.roles.get("baseExcitation")])
 
 
 def _curve_name(mount, assembly, method) -> str:
@@ -207,15 +229,18 @@ def curve(mount, assembly, method, grid, fmu_dir: Path = FMU_DIR, params=None):
 
 
 def write_curve_references(fmu_dir: Path = FMU_DIR, out: Path = CURVE_DIR,
-                           overwrite: bool = False) -> list[Path]:
+                           overwrite: bool = False, mounts=None) -> list[Path]:
+    """Run the reference curves (`curves`, of the `mounts` named, default all) and write
+    them; refuses to overwrite unless asked."""
     out = Path(out)
-    existing = [c for c in CURVES if (out / _curve_name(*c[:3])).exists()]
+    todo = curves(fmu_dir, mounts)
+    existing = [c for c in todo if (out / _curve_name(*c[:3])).exists()]
     if existing and not overwrite:
         raise FileExistsError(f"transmissibility references exist in {out}; pass --overwrite "
                               "to regenerate them")
     out.mkdir(parents=True, exist_ok=True)
     written = []
-    for mount, assembly, method, grid in CURVES:
+    for mount, assembly, method, grid in todo:
         f, T = curve(mount, assembly, method, grid, fmu_dir)
         data = np.zeros(f.size, dtype=[("frequency_hz", float), ("real", float), ("imag", float)])
         data["frequency_hz"], data["real"], data["imag"] = f, T.real, T.imag
@@ -228,7 +253,11 @@ def write_curve_references(fmu_dir: Path = FMU_DIR, out: Path = CURVE_DIR,
 def compare_curve(mount, assembly, method, grid, fmu_dir: Path = FMU_DIR, params=None,
                   ref_dir: Path = CURVE_DIR, rtol: float = CURVE_RTOL) -> list[str]:
     """Where the curve run now leaves the tube around its reference (empty: inside)."""
-    ref = read_csv(str(Path(ref_dir) / _curve_name(mount, assembly, method)))
+    path = Path(ref_dir) / _curve_name(mount, assembly, method)
+    if not path.is_file():
+        raise FileNotFoundError(f"no reference {path}; create it with `python -m mountfmi "
+                                "build` (or `python -m mountfmi references --curves`)")
+    ref = read_csv(str(path))
     f, T = curve(mount, assembly, method, grid, fmu_dir, params)
     T_ref = ref["real"] + 1j * ref["imag"]
     if f.shape != ref["frequency_hz"].shape or not np.allclose(f, ref["frequency_hz"], rtol=1e-12):
@@ -237,3 +266,22 @@ def compare_curve(mount, assembly, method, grid, fmu_dir: Path = FMU_DIR, params
     bad = np.flatnonzero(~(err <= rtol))
     return [f"{mount}/{assembly}/{method}: T at {f[k]:.4g} Hz is {err[k]:.3g} from its reference "
             f"(allowed {rtol:g})" for k in bad[:5]]
+
+
+def write_build_references(fmu_dir: Path, identifiers, log=print) -> list[Path]:
+    """What `python -m mountfmi build` does after building FMUs into the checked-in
+    folder: the references of every FMI 2 FMU it built (overwritten: they follow the
+    model), and the reference curves of every mount whose force element or quarter car
+    was among them."""
+    from . import mounts
+    identifiers = [i for i in identifiers if (Path(fmu_dir) / f"{i}.fmu").is_file()]
+    written = write_references(Path(fmu_dir), REFERENCE_DIR, overwrite=True,
+                               names=identifiers) if identifiers else []
+    built = set(identifiers)
+    cat = mounts.catalogue(fmu_dir)
+    touched = [m.name for m in cat if {m.force_element, m.quarter_car} & built]
+    if touched:
+        written += write_curve_references(Path(fmu_dir), CURVE_DIR, overwrite=True,
+                                          mounts=touched)
+    log(f"{len(written)} regression references written to {REFERENCE_DIR}")
+    return written

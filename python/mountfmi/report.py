@@ -1,6 +1,6 @@
 """Tables, figures and summaries of transmissibility sweeps.
 
-Everything here works on plain rows (dicts with the columns of `COLUMNS`) or on `Curve`
+Everything here works on plain rows (dicts with the columns of `columns()`) or on `Curve`
 objects grouped from them, so a report can be rebuilt from a written table alone:
 
     rows = read_table("results/sweep-.../transmissibility.csv")
@@ -33,25 +33,50 @@ from typing import Iterable, Mapping, Optional, Sequence
 import numpy as np
 
 from . import closedform as cf
+from . import mounts
 
-__all__ = ["COLUMNS", "PARAM_COLUMNS", "UNITS", "Curve", "Line", "Figure",
+__all__ = ["columns", "param_columns", "unit_text", "Curve", "Line", "Figure",
            "format_value", "write_table", "read_table", "table_bytes", "parquet_engine",
            "curves_from_rows", "curve_summary", "article_checks", "summarize",
            "summary_markdown", "write_summary", "magnitude_at", "plot_curves", "article_figures",
            "mount_figures", "write_figures", "ARTICLE_FIGURES", "atomic_write_bytes"]
 
-PARAM_COLUMNS = ("M", "K", "C", "Cd", "Kd")
-#: Column order of the tidy table: one row per mount, parameter set and frequency.
-COLUMNS = ("mount",) + PARAM_COLUMNS + (
-    "frequency_hz", "magnitude", "phase_deg", "closed_form_magnitude",
-    "closed_form_phase_deg", "method", "assembly")
-_FLOAT_COLUMNS = PARAM_COLUMNS + COLUMNS[6:11]
+#: The columns after the parameters: one row per mount, parameter set and frequency.
+_DATA_COLUMNS = ("frequency_hz", "magnitude", "phase_deg", "closed_form_magnitude",
+                 "closed_form_phase_deg")
 _STR_COLUMNS = ("mount", "method", "assembly")
 
-UNITS = {"M": "kg", "K": "N/m", "C": "N·s/m", "Cd": "N·s/m", "Kd": "N/m"}
-_EQUATION = {"parallel": "Eq. 6", "series": "Eq. 7", "typeI": "Eq. 14", "typeII": "Eq. 15"}
-_MOUNT_TITLE = {"parallel": "parallel mount", "series": "series mount",
-                "typeI": "extended series mount, type I", "typeII": "extended series mount, type II"}
+
+def param_columns(rows: Optional[Iterable[Mapping]] = None, fmu_dir=None) -> tuple:
+    """The parameter columns of the tidy table: every parameter name of the catalogue's
+    mounts (M, K, C, Cd, Kd for the shipped ones), in catalogue order, then any other
+    parameter the rows carry (a table of mounts from another catalogue)."""
+    try:
+        cols = list(mounts.catalogue(fmu_dir).all_parameters())
+    except mounts.CatalogueError:
+        cols = []
+    if rows is not None:
+        known = set(_STR_COLUMNS) | set(_DATA_COLUMNS)
+        for r in rows:
+            for k in r:
+                if k not in known and k not in cols:
+                    cols.append(k)
+    return tuple(cols)
+
+
+def columns(rows: Optional[Iterable[Mapping]] = None, fmu_dir=None) -> tuple:
+    """Column order of the tidy table: mount, the parameters, the data, method, assembly."""
+    return ("mount",) + param_columns(rows, fmu_dir) + _DATA_COLUMNS + ("method", "assembly")
+
+
+def unit_text(name: str, fmu_dir=None) -> str:
+    """The unit of a mount parameter as a summary prints it (N·s/m): the catalogue's
+    (the modelDescription's, N.s/m), '' for a name no mount takes."""
+    try:
+        p = mounts.catalogue(fmu_dir).all_parameters().get(name)
+    except mounts.CatalogueError:
+        p = None
+    return "" if p is None else p.unit.replace(".", "·")
 
 
 # ------------------------------------------------------------------------ atomic files
@@ -110,11 +135,13 @@ def format_value(v) -> str:
 
 def table_bytes(rows: Iterable[Mapping]) -> bytes:
     """The CSV text of `rows` (header + one line per row, '\\n' line ends), as bytes."""
+    rows = list(rows)
+    cols = columns(rows)
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
-    w.writerow(COLUMNS)
+    w.writerow(cols)
     for r in rows:
-        w.writerow([format_value(r.get(c)) for c in COLUMNS])
+        w.writerow([format_value(r.get(c)) for c in cols])
     return buf.getvalue().encode("utf-8")
 
 
@@ -145,6 +172,7 @@ def write_table(rows: Sequence[Mapping], path, fmt: str = "csv") -> Path:
     if engine is None:
         raise RuntimeError("writing parquet needs pyarrow (pip install pyarrow) "
                            "or fastparquet with pandas")
+    COLUMNS = columns(rows)
     cols = {c: [r.get(c) for r in rows] for c in COLUMNS}
     fd, tmp = tempfile.mkstemp(prefix="." + path.name + ".", suffix=".tmp", dir=path.parent)
     os.close(fd)
@@ -190,16 +218,17 @@ def read_table(path) -> list[dict]:
             import fastparquet
             df = fastparquet.ParquetFile(str(path)).to_pandas()
             data = {c: [None if (isinstance(v, float) and math.isnan(v)) else v
-                        for v in df[c].tolist()] for c in COLUMNS}
+                        for v in df[c].tolist()] for c in df.columns}
         else:
             raise RuntimeError("reading parquet needs pyarrow or fastparquet")
         n = len(data["mount"])
-        return [{c: data[c][i] for c in COLUMNS} for i in range(n)]
+        return [{c: data[c][i] for c in data} for i in range(n)]
     rows = []
     with open(path, newline="", encoding="utf-8") as fh:
-        for r in csv.DictReader(fh):
+        reader = csv.DictReader(fh)
+        for r in reader:
             out = {}
-            for c in COLUMNS:
+            for c in reader.fieldnames:
                 v = r.get(c, "")
                 if c in _STR_COLUMNS:
                     out[c] = v
@@ -242,11 +271,13 @@ class Curve:
 
 def param_text(params: Mapping, names: Optional[Iterable[str]] = None) -> str:
     names = list(names) if names is not None else list(params)
-    return ", ".join(f"{n} = {params[n]:g} {UNITS.get(n, '')}".rstrip() for n in names)
+    return ", ".join(f"{n} = {params[n]:g} {unit_text(n)}".rstrip() for n in names)
 
 
 def curves_from_rows(rows: Iterable[Mapping]) -> list[Curve]:
     """Group consecutive rows with the same mount, parameters, method and assembly."""
+    rows = list(rows)
+    pcols = param_columns(rows)
     curves: list[Curve] = []
     cur_key, buf = None, []
 
@@ -254,21 +285,31 @@ def curves_from_rows(rows: Iterable[Mapping]) -> list[Curve]:
         if not buf:
             return
         r0 = buf[0]
-        params = {p: float(r0[p]) for p in cf.parameters_of(r0["mount"])
+        params = {p: float(r0[p]) for p in _parameter_order(r0["mount"], pcols)
                   if r0.get(p) is not None}
-        arr = {c: np.array([float(r[c]) for r in buf]) for c in COLUMNS[6:11]}
+        arr = {c: np.array([np.nan if r[c] is None else float(r[c]) for r in buf])
+               for c in _DATA_COLUMNS}
         curves.append(Curve(r0["mount"], params, r0["method"], r0["assembly"],
                             arr["frequency_hz"], arr["magnitude"], arr["phase_deg"],
                             arr["closed_form_magnitude"], arr["closed_form_phase_deg"]))
 
     for r in rows:
-        key = (r["mount"],) + tuple(r.get(p) for p in PARAM_COLUMNS) + (r["method"], r["assembly"])
+        key = (r["mount"],) + tuple(r.get(p) for p in pcols) + (r["method"], r["assembly"])
         if key != cur_key:
             flush()
             cur_key, buf = key, []
         buf.append(r)
     flush()
     return curves
+
+
+def _parameter_order(mount: str, pcols) -> tuple:
+    """The mount's own parameter order (the catalogue's), else the table's."""
+    try:
+        own = mounts.get(mount).names
+    except (mounts.CatalogueError, ValueError):
+        return tuple(pcols)
+    return own + tuple(p for p in pcols if p not in own)
 
 
 # ---------------------------------------------------------------------------- summary
@@ -299,22 +340,39 @@ def magnitude_at(freq_hz, magnitude, f: float, reach: float = 0.01) -> Optional[
     return float(m[i] * math.exp(slope * math.log(f / fr[i])))
 
 
-def curve_summary(curve: Curve) -> dict:
+def curve_summary(curve: Curve, fmu_dir=None) -> dict:
     """Features of one curve from the FMU data, the closed form's exact features over the
-    same range, the static stiffness and the largest deviation from the closed form."""
+    same range, the static stiffness and the largest deviation from the closed form (the
+    exact transfer function of the catalogue of `fmu_dir`, default fmus/). A curve without
+    closed_form_* values (a mount that is not linear) gets its FMU features only and
+    "no_closed_form", the sentence that says so."""
     f, m = curve.frequency_hz, curve.magnitude
     feat = cf.curve_features(f, m)
-    ex = cf.exact_features(curve.mount, float(f[0]), float(f[-1]), **curve.params)
-    exact_at = {fq: float(np.abs(cf.transmissibility(curve.mount, fq, **curve.params)))
-                for fq in (10.0, 100.0)}
-    rel = np.abs(m - curve.closed_form_magnitude) / curve.closed_form_magnitude
-    dph = np.abs(_wrap_deg(curve.phase_deg - curve.closed_form_phase_deg))
     m10, m100 = magnitude_at(f, m, 10.0), magnitude_at(f, m, 100.0)
     slope = None
     if m10 is not None and m100 is not None:
         slope = 20.0 * math.log10(m100 / m10)
-    p = cf.validate_parameters(curve.mount, **curve.params)
-    return {
+    if not np.all(np.isfinite(curve.closed_form_magnitude)):
+        try:
+            none = mounts.get(curve.mount, fmu_dir).no_closed_form
+        except ValueError:
+            none = None
+        none = none or f"no closed form: {curve.mount} is not linear"
+        mount = p = None
+    else:
+        mount = mounts.get(curve.mount, fmu_dir)
+        p = mount_parameters(curve.mount, curve.params, fmu_dir)
+        none = None
+    if none:
+        ex = exact_at = None
+        rel = dph = None
+    else:
+        T = lambda fq: mount.transmissibility(fq, **p)  # noqa: E731
+        ex = cf.exact_features_of(T, float(f[0]), float(f[-1]))
+        exact_at = {fq: float(np.abs(T(fq))) for fq in (10.0, 100.0)}
+        rel = np.abs(m - curve.closed_form_magnitude) / curve.closed_form_magnitude
+        dph = np.abs(_wrap_deg(curve.phase_deg - curve.closed_form_phase_deg))
+    out = {
         "mount": curve.mount,
         "params": dict(curve.params),
         "method": curve.method,
@@ -329,15 +387,24 @@ def curve_summary(curve: Curve) -> dict:
         "magnitude_10hz": _opt(m10),
         "magnitude_100hz": _opt(m100),
         "slope_10_100hz_db_per_decade": slope,
-        "static_stiffness_N_per_m": float(cf.static_stiffness(curve.mount, **p)),
-        "max_magnitude_rel_error": float(rel.max()),
-        "max_phase_error_deg": float(dph.max()),
-        "closed_form": {
+        "static_stiffness_N_per_m": None if none else float(mount.static_stiffness(**p)),
+        "max_magnitude_rel_error": None if none else float(rel.max()),
+        "max_phase_error_deg": None if none else float(dph.max()),
+        "closed_form": None if none else {
             "peak_hz": ex.peak_hz, "peak_magnitude": ex.peak_magnitude,
             "peak_at_edge": ex.peak_at_edge, "crossing_hz": _opt(ex.crossing_hz),
             "magnitude_10hz": exact_at[10.0], "magnitude_100hz": exact_at[100.0],
         },
     }
+    if none:
+        out["no_closed_form"] = none
+    return out
+
+
+def mount_parameters(mount: str, params: Mapping, fmu_dir=None) -> dict:
+    """A curve's parameters checked against the catalogue's table of its mount."""
+    from . import parameters
+    return parameters.check(mount, params, arrays=True, fmu_dir=fmu_dir)
 
 
 #: Parameter sets of the article's curves (Tables 1 and 2).
@@ -481,23 +548,32 @@ def _typeI_low_band_spread(curves: Sequence[Curve]) -> Optional[float]:
     return float((db.max(0) - db.min(0)).max())
 
 
-def summarize(curves: Sequence[Curve]) -> dict:
-    """{"curves": [curve_summary...], "checks": article_checks(...)} as JSON-ready data."""
+def summarize(curves: Sequence[Curve], fmu_dir=None) -> dict:
+    """{"curves": [curve_summary...], "checks": article_checks(...)} as JSON-ready data
+    (the closed forms from the catalogue of `fmu_dir`, default fmus/); "no_closed_form":
+    the sentences of the mounts without one, when there are such."""
     summaries = []
     for c in curves:
         try:
-            summaries.append(curve_summary(c))
+            summaries.append(curve_summary(c, fmu_dir))
         except ValueError as exc:  # e.g. a failed estimate (NaN, |T| <= 0): say so, go on
             summaries.append({"mount": c.mount, "params": dict(c.params), "method": c.method,
                               "assembly": c.assembly, "error": str(exc)})
     checks = article_checks([s for s in summaries if "error" not in s], curves)
-    return {"curves": summaries, "checks": checks,
-            "natural_frequency_hz": float(cf.natural_frequency_hz(250.0, 16000.0))}
+    out = {"curves": summaries, "checks": checks,
+           "natural_frequency_hz": float(cf.natural_frequency_hz(250.0, 16000.0))}
+    none = list(dict.fromkeys(s["no_closed_form"] for s in summaries if s.get("no_closed_form")))
+    if none:   # a mount whose equations are not linear: no reference, said plainly
+        out["no_closed_form"] = none
+    return out
 
 
 def summary_markdown(summary: Mapping, extra: Optional[Mapping] = None) -> str:
     """summary.md: a table per curve and the article's statements checked in words."""
     lines = ["# Transmissibility sweep summary", ""]
+    for text in summary.get("no_closed_form", []):
+        lines += [f"**{text}**: its curves have no closed_form_* values and no error "
+                  "against one.", ""]
     if extra:
         for k, v in extra.items():
             lines.append(f"- {k}: {v}")
@@ -513,6 +589,12 @@ def summary_markdown(summary: Mapping, extra: Optional[Mapping] = None) -> str:
                          f"{s['error']} |||||||| ")
             continue
         peak_f = f"{s['peak_hz']:.4g}" + (" (edge)" if s["peak_at_edge"] else "")
+        if s.get("no_closed_form"):
+            lines.append(
+                f"| {s['mount']} | {param_text(s['params'])} | {s['peak_magnitude']:.5g} "
+                f"| {peak_f} | {_fmt(s['crossing_hz'], 5)} | {_fmt(s['magnitude_10hz'], 5)} "
+                f"| {_fmt(s['magnitude_100hz'], 5)} | {s['no_closed_form']} | - | - |")
+            continue
         lines.append(
             f"| {s['mount']} | {param_text(s['params'])} | {s['peak_magnitude']:.5g} | {peak_f} "
             f"| {_fmt(s['crossing_hz'], 5)} | {_fmt(s['magnitude_10hz'], 5)} "
@@ -590,7 +672,7 @@ def _colors(n):
 
 def _varying(curves: Sequence[Curve]) -> list:
     names = []
-    for n in PARAM_COLUMNS:
+    for n in dict.fromkeys(n for c in curves for n in c.params):
         vals = {c.params.get(n) for c in curves}
         if len(vals) > 1:
             names.append(n)
@@ -625,7 +707,8 @@ def plot_curves(curves: Sequence[Curve], path, title: str, labels: Optional[Sequ
                         ms=3.5, markevery=(i % every, every),
                         label=lab)
         drawn.append((ln, "fmu", c, ln.get_label()))
-    for i, c in enumerate(curves):
+    with_cf = [c for c in curves if np.all(np.isfinite(c.closed_form_magnitude))]
+    for i, c in enumerate(with_cf):
         (ln,) = ax.plot(c.frequency_hz, c.closed_form_magnitude, "--", color="black", lw=1.0,
                         label="closed form" if i == 0 else "_closed form")
         drawn.append((ln, "closed_form", c, "closed form"))
@@ -639,8 +722,13 @@ def plot_curves(curves: Sequence[Curve], path, title: str, labels: Optional[Sequ
     ax.set_xlabel("Frequency f (Hz)")
     ax.set_ylabel("Transmissibility |T| = |X/Y| (–, log scale)")
     how = sorted({f"{c.method}, {c.assembly}" for c in curves})
+    no_cf = sorted({c.mount for c in curves} - {c.mount for c in with_cf})
     lines = [title] + ([subtitle] if subtitle else []) + [
-        f"FMU result ({'; '.join(how)}): solid with markers; closed form: dashed"]
+        f"FMU result ({'; '.join(how)}): solid with markers; "
+        + ("closed form: dashed" if with_cf else "")
+        + ("; " if with_cf and no_cf else "")
+        + (f"no closed form: {', '.join(no_cf)} {'is' if len(no_cf) == 1 else 'are'} not "
+           "linear" if no_cf else "")]
     ax.set_title("\n".join(lines), fontsize=9.5)
     ax.grid(True, which="major", alpha=0.4)
     ax.grid(True, which="minor", alpha=0.15)
@@ -711,8 +799,9 @@ def mount_figures(curves: Sequence[Curve], out_dir, mounts: Optional[Iterable[st
             continue
         sel = [c for c in curves if c.mount == m]
         vary = _varying(sel)
-        fixed = [n for n in cf.parameters_of(m) if n not in vary]
-        title = f"Transmissibility of the {_MOUNT_TITLE[m]} ({_EQUATION[m]})"
+        fixed = [n for n in sel[0].params if n not in vary]
+        eq = cf.ARTICLE_EQUATION_NUMBERS.get(m)
+        title = f"Transmissibility of the {m} mount" + (f" (article {eq})" if eq else "")
         sub = param_text(sel[0].params, fixed)
         name = f"transmissibility_{m}"
         out[name] = plot_curves(sel, Path(out_dir) / f"{name}.png" if out_dir else None,

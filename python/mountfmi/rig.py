@@ -1,6 +1,7 @@
 """The article's impact-hammer test (section 4, Figures 6 to 8) as a virtual test.
 
-The rig (Modelica `Vehicles.ImpactRig`, FMUs `RigParallel` and `RigSeries`): a 285 g
+The rig (Modelica `Vehicles.ImpactRig`; its FMUs are the catalogue's "rig" role,
+`RigParallel` and `RigSeries`, one per mount with a rig: `configs()`): a 285 g
 plate, rigid below 100 Hz, on four coil springs (one spring K) and a Sylodamp SP10 pad,
 the pad either beside the springs (parallel, Figure 7a) or under them (series,
 Figure 7b). The hammer strikes a 2 kg base that rests on a soft support; accelerometers
@@ -66,7 +67,6 @@ from __future__ import annotations
 import ctypes
 import json
 import math
-import os
 import sys
 import time
 from dataclasses import dataclass, asdict
@@ -79,17 +79,28 @@ from scipy import optimize, signal
 
 from . import estimate as est
 from . import excitation as ex
+from . import mounts
 from . import parameters
 
-__all__ = ["CONFIGS", "FMU_NAME", "PAD_SHAPE", "DEFAULTS", "ETA_TARGET", "BAND", "F_REF",
+__all__ = ["configs", "fmu_name", "PAD_SHAPE", "DEFAULTS", "ETA_TARGET", "BAND", "F_REF",
            "validate_params", "pad_stiffness", "loss_factor", "storage_stiffness",
            "suspension_stiffness", "transmissibility", "transmissibility_s",
            "PronyFit", "fit_prony", "linearized_transmissibility", "lti_response",
            "HammerTest", "RigTestResult", "virtual_test", "hammer_h1", "peak",
            "plot_figure8", "default_fmu_dir", "register_cli"]
 
-CONFIGS = ("parallel", "series")
-FMU_NAME = {"parallel": "RigParallel", "series": "RigSeries"}
+
+
+def configs(fmu_dir=None) -> tuple:
+    """The rig modules: the catalogue's mounts with an FMU of role "rig"."""
+    return mounts.catalogue(fmu_dir).with_role("rig")
+
+
+def fmu_name(config: str, fmu_dir=None) -> str:
+    """The rig FMU of a module (the catalogue's, e.g. RigSeries for "series")."""
+    _check_config(config, fmu_dir)
+    return mounts.get(config, fmu_dir).fmu("rig")
+
 
 #: Prony coefficients of the Sylodamp pad (Mounts.PronyPad defaults; from fit_prony,
 #: rounded to 4 digits): k_pad(s) = k_pad [g_inf + sum g_i tau_i s / (1 + tau_i s)].
@@ -108,11 +119,8 @@ F_REF = math.sqrt(BAND[0] * BAND[1])   # 31.62 Hz: k_pad is the storage stiffnes
 
 
 def default_fmu_dir() -> Path:
-    """fmus/ of the repository (MOUNTFMI_FMU_DIR overrides)."""
-    env = os.environ.get("MOUNTFMI_FMU_DIR")
-    if env:
-        return Path(env)
-    return Path(__file__).resolve().parents[2] / "fmus"
+    """fmus/ of the repository (MOUNTFMI_FMU_DIR overrides): mounts.default_fmu_dir()."""
+    return mounts.default_fmu_dir()
 
 
 #: The rig's limits (mountfmi.parameters): every parameter finite and > 0.
@@ -128,10 +136,11 @@ def validate_params(params: Optional[Mapping] = None) -> dict:
     return parameters.check("rig", params, table=_LIMITS, messages=_MESSAGES)
 
 
-def _check_config(config: str) -> None:
-    if config not in CONFIGS:
+def _check_config(config: str, fmu_dir=None) -> None:
+    known = configs(fmu_dir)
+    if config not in known:
         raise ValueError(f"unknown rig configuration {config!r}; expected one of "
-                         f"{', '.join(CONFIGS)}")
+                         f"{', '.join(known)}")
 
 
 # ------------------------------------------------------------------ pad and closed form
@@ -164,12 +173,20 @@ def storage_stiffness(freq_hz, **params):
     return pad_stiffness(2j * np.pi * np.asarray(freq_hz, float), **params).real
 
 
+#: The closed forms of the article's two rig modules (Figure 7), written by hand: the
+#: springs K beside the pad (Mounts.SpringsBesidePad) or on it (Mounts.SpringsOnPad).
+_MODULES = {"parallel": lambda K, kp: K + kp, "series": lambda K, kp: K * kp / (K + kp)}
+
+
 def suspension_stiffness(config: str, s, **params):
     """k(s) of the module: K + k_pad(s) (parallel), K k_pad / (K + k_pad) (series)."""
     _check_config(config)
+    if config not in _MODULES:
+        raise ValueError(f"the rig module of {config} has no closed form here (the "
+                         "article's are parallel and series): use "
+                         "linearized_transmissibility (its FMU)")
     K = params.get("K", DEFAULTS["K"])
-    kp = pad_stiffness(s, **params)
-    return K + kp if config == "parallel" else K * kp / (K + kp)
+    return _MODULES[config](K, pad_stiffness(s, **params))
 
 
 def transmissibility_s(config: str, s, **params):
@@ -281,7 +298,7 @@ def linearized_transmissibility(config: str, freq_hz, params: Optional[Mapping] 
     from . import fmu as fmu_mod
     _check_config(config)
     if lin is None:
-        path = Path(fmu_dir or default_fmu_dir()) / f"{FMU_NAME[config]}.fmu"
+        path = Path(fmu_dir or default_fmu_dir()) / f"{fmu_name(config, fmu_dir)}.fmu"
         lin = fmu_mod.linearize(path, {k: v for k, v in (params or {}).items()})
     s = s_real + 2j * np.pi * np.asarray(freq_hz, float)
     return (lti_response(lin, s, "f_hammer", "a_plate")
@@ -484,6 +501,7 @@ class RigTestResult:
     model_windowed: np.ndarray
     records: Optional[tuple] = None
     seconds: float = 0.0
+    fmu: str = ""       # the rig FMU (model identifier) the test ran
 
     def in_band(self, band=BAND):
         f = self.frf.frequency_hz
@@ -498,7 +516,7 @@ class RigTestResult:
         err = np.abs(self.frf.response[m] / self.model[m] - 1)
         above = f[(f > pk_f) & (self.frf.magnitude[m] < 1)]
         return {
-            "config": self.config, "fmu": FMU_NAME[self.config], "hits": self.test.hits,
+            "config": self.config, "fmu": self.fmu, "hits": self.test.hits,
             "peak_hz": pk_f, "peak_magnitude": pk_m,
             "model_peak_hz": mk_f, "model_peak_magnitude": mk_m,
             "crossing_hz": float(above[0]) if above.size else None,
@@ -522,7 +540,7 @@ def virtual_test(config: str, params: Optional[Mapping] = None,
     _check_config(config)
     p = validate_params(params)
     t0 = time.perf_counter()
-    path = Path(fmu_dir or default_fmu_dir()) / f"{FMU_NAME[config]}.fmu"
+    path = Path(fmu_dir or default_fmu_dir()) / f"{fmu_name(config, fmu_dir)}.fmu"
     rng = np.random.default_rng(test.seed)
     n = test.n_samples
     q = test.oversample
@@ -558,7 +576,7 @@ def virtual_test(config: str, params: Optional[Mapping] = None,
     if keep_records:
         records = (np.arange(n) / test.fs, np.array(ff), np.array(ab), np.array(ap))
     return RigTestResult(config, p, test, h1, h2, model, model_w, records,
-                         time.perf_counter() - t0)
+                         time.perf_counter() - t0, path.stem)
 
 
 # ------------------------------------------------------------------ output
@@ -605,7 +623,7 @@ def write_result_csv(result: RigTestResult, path) -> None:
              "model_windowed_magnitude": np.abs(result.model_windowed),
              "model_windowed_phase_deg": measured.unwrapped_phase_deg(result.model_windowed)}
     meta = {"source": f"mountfmi virtual impact test, {result.config} module "
-                      f"({FMU_NAME[result.config]}.fmu)",
+                      f"({result.fmu}.fmu)",
             "hits": result.test.hits, "contact_time_s": result.test.contact_time,
             "noise_rms_m_s2": result.test.noise_rms, "seed": result.test.seed,
             "params": " ".join(f"{k}={v:g}" for k, v in result.params.items())}
@@ -636,8 +654,14 @@ def register_cli(sub) -> None:
                     "accelerometer noise, estimate H1 transmissibility and coherence with an "
                     "exponential window, and write CSV, UFF 58 and a Figure-8-style PNG. "
                     "Example: python -m mountfmi rig --hits 5 --noise 0.01 --out /tmp/rig")
-    p.add_argument("--config", nargs="+", default=list(CONFIGS), metavar="parallel|series",
-                   help="which modules (default both)")
+    try:
+        known = configs()
+    except mounts.CatalogueError:
+        known = ()
+    p.add_argument("--config", nargs="+", default=None, metavar="|".join(known) or "CONFIG",
+                   help="which rig modules, of the catalogue's mounts with a rig FMU: "
+                        f"{mounts.help_list(role='rig')} (default all). "
+                        "Example: --config series")
     p.add_argument("--hits", type=int, default=HammerTest.hits, help="hits averaged (default 5)")
     p.add_argument("--contact-time", type=float, default=HammerTest.contact_time, metavar="S",
                    help="hammer contact time in s (default 0.003)")
@@ -669,6 +693,8 @@ def _cmd_rig(args) -> int:
     from .cli import UsageError
     from . import measured
     try:
+        if args.config is None:
+            args.config = list(configs())
         for c in args.config:
             _check_config(c)
         if len(set(args.config)) != len(args.config):
@@ -681,7 +707,7 @@ def _cmd_rig(args) -> int:
     except ValueError as exc:
         raise UsageError(f"rig: {exc}") from None
     fmu_dir = Path(args.fmu_dir) if args.fmu_dir else default_fmu_dir()
-    missing = [FMU_NAME[c] for c in args.config if not (fmu_dir / f"{FMU_NAME[c]}.fmu").is_file()]
+    missing = [fmu_name(c) for c in args.config if not (fmu_dir / f"{fmu_name(c)}.fmu").is_file()]
     if missing:
         raise UsageError(f"rig: {', '.join(m + '.fmu' for m in missing)} not in {fmu_dir}; "
                          f"build with `python -m mountfmi build {' '.join(missing)} --out DIR` "

@@ -13,9 +13,15 @@ Output folder (a new one, or the interrupted one with resume=True):
     sweep.json               the task list and the SHA-256 of the FMUs and of the package
                              sources; --resume refuses other tasks or other FMUs (a
                              journal must not mix two FMU versions) and warns on other code
-    journal/<key>.json       one file per completed task (rows + timing), written with a
-                             temporary file, fsync and os.replace, then the folder fsynced:
-                             a task is either fully journaled or not at all
+    journal/<key>.json       one file per completed task (rows + timing) with the SHA-256
+                             of its content, written with a temporary file, fsync and
+                             os.replace, then the folder fsynced: a task is either fully
+                             journaled or not at all; --resume recomputes an entry whose
+                             checksum does not match (edited or damaged), said in one line
+    .sweep.lock              locked (flock) by the process running the sweep, for as long as
+                             it runs: a second run or --resume on the same folder stops with
+                             one line and exit 2, whatever the timing; the lock dies with its
+                             process, so a killed sweep's folder can be resumed at once
     transmissibility.csv     assembled from the journal in task order (deterministic,
                              independent of completion order, executor and resume), written
                              atomically; .parquet with fmt="parquet"
@@ -25,11 +31,19 @@ Journal choice: one file per task rather than an append-only log, because a file
 appears by os.replace is complete by construction (no torn last line to detect), and a
 task's entry can be checked against its own definition on resume. Only the parent
 process writes the journal, so the workers (local processes or Dask workers on other
-machines) need no access to the output folder.
+machines) need no access to the output folder.  A folder that cannot be written (full
+disk, read-only, not a folder) stops the sweep with one line and exit 2 (SweepOutputError);
+every file is written atomically, so none is left half-written, and what was journaled
+before is kept for --resume.
 
 Test hook: with the environment variable MOUNTFMI_SWEEP_STOP_AFTER=k the parent exits
 abruptly (os._exit(75), no cleanup, no table) right after journaling its k-th task of
 this run: the tests use it to interrupt a sweep at a known point and then resume it.
+With MOUNTFMI_SWEEP_HOLD=PHASE:PATH the parent, on reaching PHASE ("locked": holding the
+folder's lock, before anything is written; "entryK": after journaling its K-th task of
+this run; "table", "figures", "summary": before writing those), creates PATH.held and
+waits (at most two minutes) until PATH exists: the tests start a second sweep on the folder
+at that point, or fill the disk.
 
 Executors: "local" runs serially when jobs == 1, else on a ProcessPoolExecutor whose
 workers are forked where that is safe (Linux, no other thread in the parent) and
@@ -54,6 +68,7 @@ jobs=1 there.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import hashlib
 import itertools
 import json
@@ -70,11 +85,12 @@ from typing import Any, Iterable, Mapping, Optional, Sequence, Union
 import numpy as np
 
 from . import closedform as cf
+from . import mounts as _catalogue
 from . import parameters
 from . import report
 
 __all__ = ["DEFAULT_METHOD", "DEFAULT_ASSEMBLY", "DEFAULT_FREQ", "Task", "SweepSpec",
-           "SweepResult", "SweepError", "article_study", "run_sweep", "prepare", "execute",
+           "SweepResult", "SweepError", "SweepBusyError", "SweepOutputError", "article_study", "run_sweep", "prepare", "execute",
            "run_task", "required_fmus", "default_fmu_dir", "code_sha256",
            "parse_values", "parse_assignment", "register_cli", "STOP_AFTER_ENV"]
 
@@ -91,9 +107,14 @@ DEFAULT_FREQ = "0.1:100:200:log"
 #: Test hook, see the module docstring.
 STOP_AFTER_ENV = "MOUNTFMI_SWEEP_STOP_AFTER"
 STOP_EXIT_CODE = 75
+HOLD_ENV = "MOUNTFMI_SWEEP_HOLD"
 
 MANIFEST = "sweep.json"
 JOURNAL = "journal"
+#: The lock file of a sweep folder (see the module docstring).
+LOCK_FILE = ".sweep.lock"
+#: The key of a journal entry's checksum: SHA-256 of the rest of the entry (`_entry_sha256`).
+CHECKSUM = "sha256"
 _MANIFEST_VERSION = 1
 _ROW_FIELDS = ("frequency_hz", "magnitude", "phase_deg", "closed_form_magnitude",
                "closed_form_phase_deg")
@@ -101,6 +122,15 @@ _ROW_FIELDS = ("frequency_hz", "magnitude", "phase_deg", "closed_form_magnitude"
 
 class SweepError(Exception):
     """A sweep that ran but could not finish (failed tasks, a broken worker pool)."""
+
+
+class SweepBusyError(SweepError):
+    """The sweep folder is in use: another process holds its lock (CLI: exit 2)."""
+
+
+class SweepOutputError(SweepError):
+    """The output folder cannot be written: full disk, read-only, not a folder (CLI: one
+    line, exit 2).  Nothing is left half-written; journaled curves are kept."""
 
 
 # ------------------------------------------------------------------------- experiment
@@ -118,12 +148,6 @@ def default_fmu_dir() -> Path:
     return Path(__file__).resolve().parents[2] / "fmus"
 
 
-_QUARTER_CAR = {"parallel": "QuarterCarParallel", "series": "QuarterCarSeries",
-                "typeI": "QuarterCarTypeI", "typeII": "QuarterCarTypeII"}
-_MOUNT_ONLY = {"parallel": "ParallelMount", "series": "SeriesMount",
-               "typeI": "ExtendedSeriesTypeI", "typeII": "ExtendedSeriesTypeII"}
-
-
 def task_fmi(task) -> int:
     """FMI version of a task's FMUs: its option "fmi" (absent: 2)."""
     return int(dict(task.options).get("fmi", 2))
@@ -137,20 +161,19 @@ def _check_fmi(fmi) -> int:
     raise ValueError(f"--fmi {fmi!r}: expected 2 or 3 (the FMI version of the FMUs)")
 
 
-def required_fmus(mount: str, assembly: str, fmi: int = 2) -> list[str]:
-    """File names of the FMUs one experiment of `mount` in `assembly` opens: the quarter
-    car for "monolithic"; mount + Body (+ BaseExcitation for "stitched") otherwise.
+def required_fmus(mount: str, assembly: str, fmi: int = 2, fmu_dir=None) -> list[str]:
+    """File names of the FMUs one experiment of `mount` in `assembly` opens, from the
+    catalogue of `fmu_dir` (mountfmi.mounts): the quarter car for "monolithic"; force
+    element + body (+ base excitation for "stitched") otherwise.
     fmi=3: the same names under fmi3/ (relative to the FMU folder)."""
     if _check_fmi(fmi) == 3:
-        return ["fmi3/" + n for n in required_fmus(mount, assembly)]
-    exp = _experiment()
-    quarter = getattr(exp, "MONOLITHIC_FMU", _QUARTER_CAR)
-    mounts = getattr(exp, "MOUNT_FMU", _MOUNT_ONLY)
+        return ["fmi3/" + n for n in required_fmus(mount, assembly, 2, fmu_dir)]
+    m = _catalogue.get(mount, fmu_dir)
     if assembly == "monolithic":
-        return [quarter[mount] + ".fmu"]
-    names = [mounts[mount] + ".fmu", "Body.fmu"]
+        return [m.fmu("quarterCar") + ".fmu"]
+    names = [m.fmu("forceElement") + ".fmu", m.fmu("body") + ".fmu"]
     if assembly == "stitched":
-        names.append("BaseExcitation.fmu")
+        names.append(m.fmu("baseExcitation") + ".fmu")
     return names
 
 
@@ -171,8 +194,9 @@ def _canon(x: float) -> float:
 @dataclass(frozen=True)
 class Task:
     """One curve to compute. `params` holds every parameter of the mount (defaults
-    filled in) in `closedform.parameters_of` order; `options` extra keyword arguments of
-    `experiment.transmissibility` (sorted (name, value) pairs of JSON scalars)."""
+    filled in) in the catalogue's order (mountfmi.mounts: the body's, then the mount's);
+    `options` extra keyword arguments of `experiment.transmissibility` (sorted (name,
+    value) pairs of JSON scalars)."""
 
     mount: str
     params: tuple
@@ -183,8 +207,9 @@ class Task:
 
     @classmethod
     def make(cls, mount, params: Mapping, frequency_hz, method=DEFAULT_METHOD,
-             assembly=DEFAULT_ASSEMBLY, options: Optional[Mapping] = None) -> "Task":
-        p = cf.validate_parameters(mount, **dict(params))
+             assembly=DEFAULT_ASSEMBLY, options: Optional[Mapping] = None,
+             fmu_dir=None) -> "Task":
+        p = parameters.check(mount, dict(params), arrays=True, fmu_dir=fmu_dir)
         if any(np.ndim(v) for v in p.values()):
             raise ValueError("task parameters must be scalars")
         freq = tuple(_canon(f) for f in np.asarray(frequency_hz, float).ravel())
@@ -194,7 +219,7 @@ class Task:
                 b <= a for a, b in zip(freq, freq[1:])):
             raise ValueError("frequencies must be positive, finite and strictly increasing")
         opts = tuple(sorted((str(k), v) for k, v in (options or {}).items()))
-        return cls(mount, tuple((n, _canon(p[n])) for n in cf.parameters_of(mount)), freq,
+        return cls(mount, tuple((n, _canon(v)) for n, v in p.items()), freq,
                    str(method), str(assembly), opts)
 
     @property
@@ -207,9 +232,9 @@ class Task:
                 "assembly": self.assembly, "options": dict(self.options)}
 
     @classmethod
-    def from_dict(cls, d: Mapping) -> "Task":
+    def from_dict(cls, d: Mapping, fmu_dir=None) -> "Task":
         return cls.make(d["mount"], d["params"], d["frequency_hz"], d["method"],
-                        d["assembly"], d.get("options") or {})
+                        d["assembly"], d.get("options") or {}, fmu_dir)
 
     @property
     def key(self) -> str:
@@ -279,28 +304,31 @@ def _parse_freq(freq) -> np.ndarray:
 class SweepSpec:
     """A parameter study: `mounts` x (cartesian product of `varied`), at `fixed`.
 
-    `varied` is an ordered mapping name -> values; the first name varies slowest. Every
-    fixed or varied name must be a parameter of every mount. With neither `fixed` nor
-    `varied` given, each mount gets the article's own sweep (Tables 1 and 2).
+    `mounts` are names of the catalogue (mountfmi.mounts; default: the four of the
+    article's study). `varied` is an ordered mapping name -> values; the first name
+    varies slowest. Every fixed or varied name must be a parameter of every mount. With
+    neither `fixed` nor `varied` given, each mount of the article gets the article's own
+    sweep (Tables 1 and 2), any other mount one curve at its FMUs' defaults.
     `freq` is a frequency spec ("0.1:100:200:log", see experiment.parse_freq) or an
-    array of frequencies in Hz.
+    array of frequencies in Hz. `fmu_dir`: whose catalogue checks the names (default
+    fmus/).
     """
 
-    mounts: Sequence[str] = cf.MOUNTS
+    mounts: Sequence[str] = tuple(cf.ARTICLE_SWEEPS)
     fixed: Mapping[str, float] = field(default_factory=dict)
     varied: Mapping[str, Sequence[float]] = field(default_factory=dict)
     freq: Any = DEFAULT_FREQ
     method: str = DEFAULT_METHOD
     assembly: str = DEFAULT_ASSEMBLY
     options: Mapping[str, Any] = field(default_factory=dict)
+    fmu_dir: Any = None
 
     def tasks(self) -> list[Task]:
         mounts = list(self.mounts)
         if not mounts:
             raise ValueError("no mount chosen")
         for m in mounts:
-            if m not in cf.MOUNTS:
-                raise ValueError(f"unknown mount {m!r}; expected one of {', '.join(cf.MOUNTS)}")
+            _catalogue.get(m, self.fmu_dir)   # ValueError listing the known mounts
         if len(set(mounts)) != len(mounts):
             raise ValueError("a mount is listed twice")
         both = set(self.fixed) & set(self.varied)
@@ -308,7 +336,7 @@ class SweepSpec:
             raise ValueError(f"parameter {sorted(both)[0]!r} is both fixed and varied")
         given = {**self.fixed, **{n: list(v) for n, v in self.varied.items()}}
         for m in mounts:
-            parameters.check(m, given, models=cf.MOUNTS, defaults=False, arrays=True)
+            parameters.check(m, given, defaults=False, arrays=True, fmu_dir=self.fmu_dir)
         for name, vals in self.varied.items():
             if len(list(vals)) == 0:
                 raise ValueError(f"no values for {name!r}")
@@ -316,8 +344,9 @@ class SweepSpec:
         out = []
         for m in mounts:
             if not self.fixed and not self.varied:
-                grids = [dict(zip(cf.ARTICLE_SWEEPS[m], combo)) for combo in
-                         itertools.product(*cf.ARTICLE_SWEEPS[m].values())]
+                article = cf.ARTICLE_SWEEPS.get(m, {})   # not the article's: its defaults
+                grids = [dict(zip(article, combo)) for combo in
+                         itertools.product(*article.values())]
             else:
                 names = list(self.varied)
                 grids = [dict(zip(names, combo)) for combo in
@@ -326,7 +355,7 @@ class SweepSpec:
                 params = {**{k: float(v) for k, v in self.fixed.items()},
                           **{k: float(v) for k, v in g.items()}}
                 out.append(Task.make(m, params, freq, self.method, self.assembly,
-                                     self.options))
+                                     self.options, self.fmu_dir))
         return out
 
 
@@ -335,7 +364,7 @@ def article_study(freq=DEFAULT_FREQ, method: str = DEFAULT_METHOD,
     """The article's 12 curves: parallel and series at C = 400, 1000, 2000 (Table 1),
     type I at Cd = 200, 1000, 2000 and type II at Kd = 1600, 8000, 16000 (Table 2;
     M = 250, K = 16000, C = 1000)."""
-    return SweepSpec(cf.MOUNTS, freq=freq, method=method, assembly=assembly,
+    return SweepSpec(tuple(cf.ARTICLE_SWEEPS), freq=freq, method=method, assembly=assembly,
                      options=options).tasks()
 
 
@@ -359,7 +388,7 @@ def _jsonable(o):
 
 def run_task(task: Union[Task, Mapping], fmu_dir: Optional[str] = None) -> dict:
     """Run one task in this process: the journal entry (without the key checks)."""
-    t = task if isinstance(task, Task) else Task.from_dict(task)
+    t = task if isinstance(task, Task) else Task.from_dict(task, fmu_dir)
     exp = _experiment()
     t0 = time.perf_counter()
     res = exp.transmissibility(t.mount, np.array(t.frequency_hz), params=t.param_dict,
@@ -371,11 +400,12 @@ def run_task(task: Union[Task, Mapping], fmu_dir: Optional[str] = None) -> dict:
     ph = np.asarray(res.phase_deg, float)
     cfm = getattr(res, "closed_form_magnitude", None)
     cfp = getattr(res, "closed_form_phase_deg", None)
-    if cfm is None or cfp is None:
-        cfm, cfp = cf.magnitude_phase(cf.transmissibility(t.mount, f, **t.param_dict))
-    rows = np.column_stack([f, mag, ph, np.asarray(cfm, float), np.asarray(cfp, float)])
+    if cfm is None or cfp is None:   # not linear: no closed form (NaN here, empty cells)
+        cfm = cfp = np.full(f.shape, np.nan)
+    rows = np.column_stack([f, mag, ph, np.asarray(cfm, float),
+                            np.asarray(cfp, float)]).tolist()
     return {"key": t.key, "task": t.to_dict(), "fields": list(_ROW_FIELDS),
-            "rows": rows.tolist(), "seconds": seconds,
+            "rows": rows, "seconds": seconds,
             "worker": f"{socket.gethostname()}:{os.getpid()}",
             "info": _jsonable(getattr(res, "info", None) or {})}
 
@@ -559,6 +589,8 @@ def _unstarted(out: Path) -> bool:
     for p in out.iterdir():
         if p.name == JOURNAL and p.is_dir() and not any(p.iterdir()):
             continue
+        if p.name == LOCK_FILE:
+            continue
         if p.is_file() and p.name.startswith(".") and p.name.endswith(".tmp"):
             continue
         return False
@@ -592,6 +624,7 @@ class _Plan:
     fmu_sha256: dict = field(default_factory=dict)
     code_sha256: str = ""
     warnings: list = field(default_factory=list)
+    resume: bool = False
 
 
 def _sha256_file(path: Path) -> str:
@@ -640,7 +673,7 @@ def prepare(spec_or_tasks, out_dir=None, jobs: Optional[int] = None, executor="l
         raise ValueError(f"FMU folder {fdir} does not exist")
     names = []
     for t in tasks:
-        for n in required_fmus(t.mount, t.assembly, task_fmi(t)):
+        for n in required_fmus(t.mount, t.assembly, task_fmi(t), fdir):
             if n not in names:
                 names.append(n)
     for n in names:
@@ -657,6 +690,82 @@ def prepare(spec_or_tasks, out_dir=None, jobs: Optional[int] = None, executor="l
 
     if resume and out_dir is None:
         raise ValueError("--resume needs --out DIR, the folder of the interrupted sweep")
+    try:
+        out, fresh, more = _check_folder(out_dir, resume, tasks, fmu_sha, code_sha)
+    except OSError as exc:      # an unreadable folder, a path through a file, ...
+        raise ValueError(f"cannot use the output folder {out_dir}: "
+                         f"{exc.strerror or exc}") from None
+    warnings += more
+
+    client, own, ex_name = None, False, executor
+    if executor == "local":
+        pass
+    elif executor == "dask" or (not isinstance(executor, str)):
+        try:
+            import distributed
+        except ImportError:
+            raise ValueError("--executor dask needs dask.distributed: "
+                             "pip install 'dask[distributed]'") from None
+        if isinstance(executor, str):
+            if not scheduler:
+                raise ValueError("--executor dask needs --scheduler tcp://HOST:PORT")
+            try:
+                client = distributed.Client(scheduler, timeout="10s")
+            except (OSError, TimeoutError) as exc:
+                raise ValueError(f"cannot connect to the Dask scheduler {scheduler}: "
+                                 f"{str(exc).splitlines()[0] if str(exc) else type(exc).__name__}") from None
+            own = True
+        else:
+            client = executor  # a distributed.Client
+        ex_name = "dask"
+        try:
+            jobs = max(1, len(client.scheduler_info().get("workers", {})))
+        except Exception:  # noqa: BLE001 - only for the report
+            pass
+    else:
+        raise ValueError(f"unknown executor {executor!r}; expected local or dask")
+    return _Plan(tasks, out, fresh, jobs, ex_name, client, own, fdir, names, fmt, plots,
+                 progress, fmu_sha, code_sha, warnings, bool(resume))
+
+
+def _folder_in_use(out: Path) -> bool:
+    """Whether another process holds the lock of the sweep folder `out` (looked at without
+    creating anything; a probe of a few microseconds, which `_locked_folder` tolerates)."""
+    try:
+        import fcntl
+    except ImportError:
+        return False
+    try:
+        fd = os.open(out / LOCK_FILE, os.O_RDONLY | getattr(os, "O_NOFOLLOW", 0)
+                     | getattr(os, "O_CLOEXEC", 0) | getattr(os, "O_NONBLOCK", 0))
+    except OSError:
+        return False
+    try:
+        fcntl.flock(fd, fcntl.LOCK_SH | fcntl.LOCK_NB)
+        fcntl.flock(fd, fcntl.LOCK_UN)
+        return False
+    except BlockingIOError:
+        return True
+    except OSError:
+        return False
+    finally:
+        os.close(fd)
+
+
+def _busy_message(out: Path) -> str:
+    return (f"the sweep folder {out} is in use by another running sweep (its lock "
+            f"{LOCK_FILE} is held); wait for it to finish (then --resume if needed), "
+            "or use another --out")
+
+
+def _check_folder(out_dir, resume: bool, tasks: Sequence[Task], fmu_sha: Mapping,
+                  code_sha: str, probe: bool = True) -> tuple:
+    """(out, fresh, warnings) for a run into `out_dir`, or ValueError saying why not:
+    prepare's checks of the folder, made again by execute once it holds the lock (then
+    without `probe`, the look at the lock)."""
+    warnings = []
+    if probe and out_dir is not None and _folder_in_use(Path(out_dir)):
+        raise ValueError(_busy_message(Path(out_dir)))
     if resume and Path(out_dir).is_dir() and _unstarted(Path(out_dir)):
         # killed before its definition was written: nothing was done, start it afresh
         resume = False
@@ -687,44 +796,48 @@ def prepare(spec_or_tasks, out_dir=None, jobs: Optional[int] = None, executor="l
             raise ValueError(f"output folder {out} already exists and is not empty; "
                              "use --resume to continue a sweep there, or another --out")
         fresh = True
-
-    client, own, ex_name = None, False, executor
-    if executor == "local":
-        pass
-    elif executor == "dask" or (not isinstance(executor, str)):
-        try:
-            import distributed
-        except ImportError:
-            raise ValueError("--executor dask needs dask.distributed: "
-                             "pip install 'dask[distributed]'") from None
-        if isinstance(executor, str):
-            if not scheduler:
-                raise ValueError("--executor dask needs --scheduler tcp://HOST:PORT")
-            try:
-                client = distributed.Client(scheduler, timeout="10s")
-            except (OSError, TimeoutError) as exc:
-                raise ValueError(f"cannot connect to the Dask scheduler {scheduler}: "
-                                 f"{str(exc).splitlines()[0] if str(exc) else type(exc).__name__}") from None
-            own = True
-        else:
-            client = executor  # a distributed.Client
-        ex_name = "dask"
-        try:
-            jobs = max(1, len(client.scheduler_info().get("workers", {})))
-        except Exception:  # noqa: BLE001 - only for the report
-            pass
-    else:
-        raise ValueError(f"unknown executor {executor!r}; expected local or dask")
-    return _Plan(tasks, out, fresh, jobs, ex_name, client, own, fdir, names, fmt, plots,
-                 progress, fmu_sha, code_sha, warnings)
+    return out, fresh, warnings
 
 
 def _journal_path(out_dir: Path, key: str) -> Path:
     return out_dir / JOURNAL / f"{key}.json"
 
 
+def _entry_sha256(entry: Mapping) -> str:
+    """SHA-256 of a journal entry without its checksum, over its canonical JSON (sorted
+    keys, no spaces; floats by repr, so a parsed entry gives the same text again)."""
+    body = {k: v for k, v in entry.items() if k != CHECKSUM}
+    return hashlib.sha256(json.dumps(body, sort_keys=True, separators=(",", ":"))
+                          .encode()).hexdigest()
+
+
+def _journal_problem(raw: bytes, task: Task):
+    """(entry, None) for a journal entry that can be trusted for `task`, else (None, why)."""
+    try:
+        entry = json.loads(raw)
+    except (ValueError, UnicodeDecodeError):
+        return None, "is damaged (not JSON)"
+    if not isinstance(entry, dict):
+        return None, "is damaged (not a JSON object)"
+    if CHECKSUM not in entry:
+        return None, "has no checksum (edited, or written by an older mountfmi)"
+    if entry[CHECKSUM] != _entry_sha256(entry):
+        return None, "does not match its checksum (edited or damaged)"
+    if entry.get("key") != task.key or entry.get("task") != task.to_dict():
+        return None, "describes another task"
+    rows, n = entry.get("rows"), len(_ROW_FIELDS)
+    if (entry.get("fields") != list(_ROW_FIELDS) or not isinstance(rows, list) or not rows
+            or not all(isinstance(r, list) and len(r) == n and all(
+                isinstance(v, (int, float)) and not isinstance(v, bool) for v in r)
+                for r in rows)):
+        return None, "does not hold rows of numbers"
+    return entry, None
+
+
 def _load_journal(out_dir: Path, tasks: Sequence[Task]) -> dict:
-    """Completed entries {key: entry}: files that parse and describe their own task."""
+    """Completed entries {key: entry}: files that parse, carry the right checksum and
+    describe their own task.  Any other entry is left to be recomputed, said in one line
+    on stderr (a missing one silently: it was never written)."""
     jdir = out_dir / JOURNAL
     done = {}
     if not jdir.is_dir():
@@ -737,16 +850,26 @@ def _load_journal(out_dir: Path, tasks: Sequence[Task]) -> dict:
     for t in tasks:
         p = _journal_path(out_dir, t.key)
         try:
-            entry = json.loads(p.read_text())
-        except (FileNotFoundError, json.JSONDecodeError):
+            raw = p.read_bytes()
+        except FileNotFoundError:
             continue
-        if entry.get("key") == t.key and entry.get("task") == t.to_dict():
-            done[t.key] = entry
+        except OSError as exc:
+            entry, why = None, f"cannot be read ({exc.strerror or exc})"
+        else:
+            entry, why = _journal_problem(raw, t)
+        if entry is None:
+            print(f"note: journal entry {p} {why}; recomputing that curve", file=sys.stderr)
+            continue
+        done[t.key] = entry
     return done
 
 
 def _write_journal(out_dir: Path, entry: dict) -> None:
-    data = json.dumps(entry, separators=(",", ":")).encode()
+    """Journal one entry with its checksum, atomically (OSError on a full disk etc.; the
+    temporary file is removed then)."""
+    body = json.loads(json.dumps({k: v for k, v in entry.items() if k != CHECKSUM}))
+    body[CHECKSUM] = _entry_sha256(body)     # over the entry as it will be read back
+    data = json.dumps(body, separators=(",", ":")).encode()
     report.atomic_write_bytes(_journal_path(out_dir, entry["key"]), data)
 
 
@@ -786,7 +909,7 @@ def _iter_dask(plan: _Plan, todo: Sequence[Task]):
     import distributed
     client = plan.client
     _ensure_package_on_workers(client)
-    digest, blobs = _fmu_bundle(plan.fmu_dir, plan.fmu_names)
+    digest, blobs = _fmu_bundle(plan.fmu_dir, plan.fmu_names + _catalogue_files(plan, todo))
     [bundle] = client.scatter([blobs], broadcast=True, hash=False)
     token = os.urandom(4).hex()
     futs = {}
@@ -805,15 +928,36 @@ def _iter_dask(plan: _Plan, todo: Sequence[Task]):
         client.cancel(list(futs))
 
 
+def _catalogue_files(plan: _Plan, todo: Sequence[Task]) -> list[str]:
+    """What a Dask worker needs besides the FMUs it runs to read the catalogue: the
+    manifest (names, FMUs, transfer functions) and the body FMU (the body's parameters;
+    the mount's are read from the FMUs it runs), where the FMU folder has them."""
+    if not (plan.fmu_dir / _catalogue.MANIFEST).is_file():
+        return []
+    extra = [_catalogue.MANIFEST]
+    body = _catalogue.catalogue(plan.fmu_dir).roles.get("body")
+    for t in todo:
+        name = f"{'fmi3/' if task_fmi(t) == 3 else ''}{body}.fmu"
+        if (body and name not in plan.fmu_names and name not in extra
+                and (plan.fmu_dir / name).is_file()):
+            extra.append(name)
+    return extra
+
+
 def _rows_of(task: Task, entry: Mapping) -> list[dict]:
     p = task.param_dict
     base = {"mount": task.mount}
-    for c in report.PARAM_COLUMNS:
+    for c in report.param_columns():   # every parameter of the catalogue: one table
         base[c] = p.get(c)
+    for c, v in p.items():              # a mount of another catalogue (--fmu-dir)
+        base.setdefault(c, v)
     out = []
     for vals in entry["rows"]:
         r = dict(base)
         r.update(zip(entry["fields"], (float(v) for v in vals)))
+        for c in ("closed_form_magnitude", "closed_form_phase_deg"):
+            if r.get(c) is not None and r[c] != r[c]:   # NaN: no closed form, empty cell
+                r[c] = None
         r["method"] = task.method
         r["assembly"] = task.assembly
         out.append(r)
@@ -830,77 +974,178 @@ def _stop_after() -> Optional[int]:
         return None
 
 
-def execute(plan: _Plan) -> SweepResult:
-    """Run a prepared sweep (see `prepare`): journal, table, summary, figures."""
-    t0 = time.perf_counter()
-    out = plan.out_dir
-    for w in plan.warnings:
-        print(w, file=sys.stderr)
+class _Unwritable(Exception):
+    """Internal: an OSError while writing `what` into the sweep folder."""
+
+    def __init__(self, what: str, exc: OSError):
+        super().__init__(what)
+        self.what, self.exc = what, exc
+
+
+@contextlib.contextmanager
+def _writing(what: str):
     try:
-        # temporary files of a run killed mid-write (one sweep owns its folder)
-        for p in out.glob(".*.tmp") if out.is_dir() else ():
-            p.unlink(missing_ok=True)
-        if plan.fresh:
-            (out / JOURNAL).mkdir(parents=True, exist_ok=True)
-            manifest = {"version": _MANIFEST_VERSION,
-                        "created": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
-                        "tasks": [t.to_dict() for t in plan.tasks],
-                        "keys": [t.key for t in plan.tasks],
-                        "fmu_sha256": plan.fmu_sha256, "code_sha256": plan.code_sha256}
-            if any(task_fmi(t) != 2 for t in plan.tasks):
-                manifest["fmi"] = task_fmi(plan.tasks[0])
-            report.atomic_write_bytes(out / MANIFEST,
-                                      (json.dumps(manifest, indent=1) + "\n").encode())
-        else:
-            (out / JOURNAL).mkdir(exist_ok=True)
-        done = _load_journal(out, plan.tasks)
-        n_resumed = len(done)
-        todo = [t for t in plan.tasks if t.key not in done]
-        stop = _stop_after()
-        failures = []
-        from tqdm import tqdm
+        yield
+    except OSError as exc:
+        raise _Unwritable(what, exc) from None
 
-        class _Bar(tqdm):
-            monitor_interval = 0   # no monitor thread: the pool may fork (_mp_context)
 
-        disable = None if plan.progress is None else (not plan.progress)
-        bar = _Bar(total=len(plan.tasks), initial=n_resumed, unit="curve", file=sys.stderr,
-                   desc=f"sweep {plan.tasks[0].method}", disable=disable, leave=False)
-        n_new = 0
-        try:
-            for t, res in _iter_results(plan, todo):
-                if isinstance(res, BaseException):
-                    failures.append((t, res))
-                    bar.update(1)
-                    continue
-                _write_journal(out, res)
-                done[t.key] = res
-                n_new += 1
-                bar.update(1)
-                if stop is not None and n_new >= stop:
-                    bar.close()
-                    sys.stderr.flush()
-                    os._exit(STOP_EXIT_CODE)
-        finally:
-            bar.close()
-        if failures:
-            t, exc = failures[0]
-            raise SweepError(f"{len(failures)} of {len(plan.tasks)} tasks failed "
-                             f"({len(done)} journaled in {out}; fix and rerun with --resume); "
-                             f"first: {t.key}: {type(exc).__name__}: "
-                             f"{str(exc).splitlines()[0] if str(exc) else ''}")
+@contextlib.contextmanager
+def _locked_folder(plan: _Plan):
+    """Create the sweep folder and hold its lock for the block: SweepBusyError when
+    another process holds it (tried for a moment, so that `_folder_in_use`'s probe of
+    another process is no obstacle), SweepOutputError when the folder cannot be made."""
+    from . import cache
+    out = plan.out_dir
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise SweepOutputError(f"cannot create the output folder {out}: "
+                               f"{exc.strerror or exc}") from None
+    deadline = time.monotonic() + 0.5
+    with contextlib.ExitStack() as stack:
+        while True:
+            try:
+                stack.enter_context(cache.locked(out / LOCK_FILE, wait=False))
+                break
+            except BlockingIOError:
+                if time.monotonic() > deadline:
+                    raise SweepBusyError(_busy_message(out)) from None
+                time.sleep(0.02)
+        yield
+
+
+def _hold(phase: str) -> None:
+    """Test hook (see the module docstring): pause at `phase` until told to go on."""
+    want, _, path = os.environ.get(HOLD_ENV, "").partition(":")
+    if want != phase or not path:
+        return
+    Path(path + ".held").write_text(f"{os.getpid()}\n")
+    t_end = time.monotonic() + 120
+    while not os.path.exists(path) and time.monotonic() < t_end:
+        time.sleep(0.005)
+
+
+def execute(plan: _Plan) -> SweepResult:
+    """Run a prepared sweep (see `prepare`): journal, table, summary, figures.
+
+    The sweep folder is locked for the whole run, and prepare's checks of it are made again
+    once the lock is held: SweepBusyError when another process runs a sweep there (or
+    started one since `prepare`).  SweepOutputError (one line) when the folder cannot be
+    written -- full disk, read-only, a path through a file --; the curves journaled until
+    then are kept for --resume, and no file is left half-written."""
+    t0 = time.perf_counter()
+    try:
+        with _locked_folder(plan):
+            try:
+                _, plan.fresh, _ = _check_folder(plan.out_dir, plan.resume, plan.tasks,
+                                                 plan.fmu_sha256, plan.code_sha256,
+                                                 probe=False)
+            except (ValueError, OSError) as exc:
+                raise SweepBusyError(f"{exc.strerror or exc}" if isinstance(exc, OSError)
+                                     else f"{exc} (changed since the sweep was prepared)"
+                                     ) from None
+            for w in plan.warnings:
+                print(w, file=sys.stderr)
+            _hold("locked")
+            try:
+                return _execute_locked(plan, t0)
+            except _Unwritable as exc:
+                done = len(_journaled(plan))
+                kept = (f"; {done} of {len(plan.tasks)} curves are journaled there, free "
+                        "some space (or fix the folder) and rerun with --resume"
+                        if done else "")
+                raise SweepOutputError(f"cannot write {exc.what}: "
+                                       f"{exc.exc.strerror or exc.exc}{kept}") from None
     finally:
         if plan.own_client and plan.client is not None:
             plan.client.close()
 
+
+def _journaled(plan: _Plan) -> list:
+    try:
+        return [t for t in plan.tasks if _journal_path(plan.out_dir, t.key).is_file()]
+    except OSError:
+        return []
+
+
+def _execute_locked(plan: _Plan, t0: float) -> SweepResult:
+    out = plan.out_dir
+    # temporary files of a run killed mid-write (the lock says nobody else writes here)
+    with _writing(f"the output folder {out}"):
+        for p in out.glob(".*.tmp"):
+            p.unlink(missing_ok=True)
+    if plan.fresh:
+        with _writing(out / JOURNAL):
+            (out / JOURNAL).mkdir(parents=True, exist_ok=True)
+        manifest = {"version": _MANIFEST_VERSION,
+                    "created": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
+                    "tasks": [t.to_dict() for t in plan.tasks],
+                    "keys": [t.key for t in plan.tasks],
+                    "fmu_sha256": plan.fmu_sha256, "code_sha256": plan.code_sha256}
+        if any(task_fmi(t) != 2 for t in plan.tasks):
+            manifest["fmi"] = task_fmi(plan.tasks[0])
+        with _writing(out / MANIFEST):
+            report.atomic_write_bytes(out / MANIFEST,
+                                      (json.dumps(manifest, indent=1) + "\n").encode())
+    else:
+        with _writing(out / JOURNAL):
+            (out / JOURNAL).mkdir(exist_ok=True)
+    with _writing(out / JOURNAL):
+        done = _load_journal(out, plan.tasks)
+    n_resumed = len(done)
+    todo = [t for t in plan.tasks if t.key not in done]
+    stop = _stop_after()
+    failures = []
+    from tqdm import tqdm
+
+    class _Bar(tqdm):
+        monitor_interval = 0   # no monitor thread: the pool may fork (_mp_context)
+
+    disable = None if plan.progress is None else (not plan.progress)
+    bar = _Bar(total=len(plan.tasks), initial=n_resumed, unit="curve", file=sys.stderr,
+               desc=f"sweep {plan.tasks[0].method}", disable=disable, leave=False)
+    n_new = 0
+    results = _iter_results(plan, todo)
+    try:
+        for t, res in results:
+            if isinstance(res, BaseException):
+                failures.append((t, res))
+                bar.update(1)
+                continue
+            with _writing(_journal_path(out, t.key)):
+                _write_journal(out, res)
+            done[t.key] = res
+            n_new += 1
+            bar.update(1)
+            _hold(f"entry{n_new}")
+            if stop is not None and n_new >= stop:
+                bar.close()
+                sys.stderr.flush()
+                os._exit(STOP_EXIT_CODE)
+    finally:
+        results.close()     # an error above: cancel the tasks still queued, now
+        bar.close()
+    if failures:
+        t, exc = failures[0]
+        raise SweepError(f"{len(failures)} of {len(plan.tasks)} tasks failed "
+                         f"({len(done)} journaled in {out}; fix and rerun with --resume); "
+                         f"first: {t.key}: {type(exc).__name__}: "
+                         f"{str(exc).splitlines()[0] if str(exc) else ''}")
+
     rows = []
     for t in plan.tasks:
         rows.extend(_rows_of(t, done[t.key]))
+    _hold("table")
     table = out / ("transmissibility.csv" if plan.fmt == "csv" else "transmissibility.parquet")
-    report.write_table(rows, table, plan.fmt)
+    with _writing(table):
+        report.write_table(rows, table, plan.fmt)
     curves = report.curves_from_rows(rows)
-    summary = report.summarize(curves)
-    figures = report.write_figures(curves, out) if plan.plots else {}
+    summary = report.summarize(curves, plan.fmu_dir)
+    if plan.plots:
+        _hold("figures")
+    with _writing(f"the figures in {out}"):
+        figures = report.write_figures(curves, out) if plan.plots else {}
     wall = time.perf_counter() - t0
     res = SweepResult(out, list(plan.tasks), table, rows, summary, figures, n_new, n_resumed,
                       wall, plan.jobs, plan.executor)
@@ -912,7 +1157,9 @@ def execute(plan: _Plan) -> SweepResult:
              "resumed": n_resumed, "wall_time_s": round(wall, 3),
              "task_compute_time_s": round(compute, 3),
              "figures": sorted(f"{n}.png" for n in figures)}
-    report.write_summary(summary, out, extra)
+    _hold("summary")
+    with _writing(f"the summary (summary.json, summary.md) in {out}"):
+        report.write_summary(summary, out, extra)
     res.summary = dict(summary, run=extra)
     return res
 
@@ -947,13 +1194,32 @@ examples:
   python -m mountfmi sweep --out results/big --jobs 2 --resume
   python -m mountfmi sweep --executor dask --scheduler tcp://127.0.0.1:8786
 
-Without --set and --vary every chosen mount gets the article's own sweep (Tables 1, 2).
-Parameters (SI): M kg, K N/m, C N s/m, Cd N s/m (typeI), Kd N/m (typeII); unset ones
-take the article's values M=250 K=16000 C=1000 Cd=1000 Kd=8000.
+Without --set and --vary every chosen mount of the article gets the article's own
+sweep (Tables 1, 2), any other mount one curve at its defaults.
+{mounts}
 Output: transmissibility.csv (one row per mount, parameter set and frequency),
 summary.json, summary.md, PNG figures, and sweep.json + journal/ for --resume.
+A mount that is not linear has no closed form: its closed_form_* cells are empty and
+the summary says so.
 Bad input exits with code 2 and one line on stderr before anything is written.
 """
+
+
+def _catalogue_text() -> str:
+    """The epilog's paragraph on the mounts and their parameters, from the catalogue."""
+    try:
+        cat = _catalogue.catalogue()
+        every = cat.all_parameters()
+        lines = ["Mounts (the catalogue, fmus/manifest.json) and their parameters:"]
+        lines += [f"  {m.name}: {', '.join(m.names)}" for m in cat]
+        units = ", ".join(f"{n} {p.unit}" for n, p in every.items())
+        import textwrap
+        lines += textwrap.wrap(f"Units (SI): {units}; unset parameters take the FMUs' start "
+                               "values " + " ".join(f"{n}={p.start:g}" for n, p in every.items()
+                                                    if p.start is not None) + ".", 88)
+        return "\n".join(lines)
+    except _catalogue.CatalogueError as exc:
+        return f"(the catalogue of mounts cannot be read: {exc})"
 
 
 def register_cli(subparsers) -> None:
@@ -962,10 +1228,12 @@ def register_cli(subparsers) -> None:
         description="Transmissibility of the mounts over parameter grids, computed through\n"
                     "the FMUs and checked against the closed form: a tidy table, the\n"
                     "article's figures, a summary; parallel, distributed and resumable.",
-        epilog=_EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
+        epilog=_EPILOG.replace("{mounts}", _catalogue_text()),
+        formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--mount", nargs="+", action="extend", metavar="MOUNT",
-                   help=f"mounts to sweep, one or several of {', '.join(cf.MOUNTS)} "
-                        "(default: all four). Example: --mount parallel series")
+                   help=f"mounts to sweep, one or several of the catalogue's: "
+                        f"{_catalogue.help_list()} (default: the article's study, "
+                        f"{' '.join(cf.ARTICLE_SWEEPS)}). Example: --mount parallel series")
     p.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
                    help="fix a parameter for every curve; repeatable. Example: --set M=300")
     p.add_argument("--vary", action="append", default=[], metavar="NAME=VALUES",
@@ -1019,7 +1287,7 @@ def register_cli(subparsers) -> None:
 
 def spec_from_args(args) -> SweepSpec:
     """The SweepSpec of parsed command-line arguments (ValueError on bad input)."""
-    mounts = list(args.mount) if args.mount else list(cf.MOUNTS)
+    mounts = list(args.mount) if args.mount else list(cf.ARTICLE_SWEEPS)
     fixed = {}
     for item in args.set:
         name, value = parse_assignment(item)
@@ -1038,18 +1306,18 @@ def spec_from_args(args) -> SweepSpec:
             varied[name] = parse_values(value)
         except ValueError as exc:
             raise ValueError(f"--vary {name}: {exc}") from None
-    known = {n for m in cf.MOUNTS for n in cf.parameters_of(m)}
+    known = parameters.any_mount(args.fmu_dir)
     for name in list(fixed) + list(varied):
         if name not in known:
             raise ValueError(f"unknown parameter {name!r}; the mounts take "
-                             f"{', '.join(report.PARAM_COLUMNS)}")
+                             f"{', '.join(known)}")
     try:
         _parse_freq(args.freq)
     except ValueError as exc:
         raise ValueError(f"--freq {args.freq}: {exc}") from None
     fmi = _check_fmi(getattr(args, "fmi", "2"))
     return SweepSpec(mounts, fixed, varied, args.freq, args.method, args.assembly,
-                     {"fmi": 3} if fmi == 3 else {})
+                     {"fmi": 3} if fmi == 3 else {}, args.fmu_dir)
 
 
 def _cmd_sweep(args) -> int:
@@ -1066,8 +1334,13 @@ def _cmd_sweep(args) -> int:
         raise UsageError(f"sweep: {exc}") from None
     try:
         res = execute(plan)
+    except (SweepBusyError, SweepOutputError) as exc:   # the folder, not the computation
+        print(f"sweep: {str(exc).splitlines()[0]}", file=sys.stderr)
+        return 2
     except SweepError as exc:
         print(f"sweep failed: {exc}", file=sys.stderr)
         return 1
     print(res.summary_line)
+    for text in (res.summary or {}).get("no_closed_form", []):
+        print(f"{text}: its closed_form_* cells are empty")
     return 0

@@ -1,9 +1,12 @@
 """Closed forms of the two-mass quarter car (body on the mount, wheel on the tyre).
 
-Model (Modelica: ``Vehicles.TwoMassQuarterCar``, FMUs ``FMUs.TwoMassQuarterCar<Mount>``):
+Model (Modelica: ``Vehicles.TwoMassQuarterCar``; its FMUs are the catalogue's
+"twoMassQuarterCar" role, ``FMUs.TwoMassQuarterCar<Mount>``, `fmu_name`):
 road r -> tyre (kt, ct) -> wheel w (mass m_u) -> mount k(s) -> body x (mass M). Every
 mount is a massless two-port whose force depends only on x - w through its dynamic
-stiffness k(s) (`mountfmi.closedform.dynamic_stiffness`). With kT(s) = kt + ct s,
+stiffness k(s) -- the exact k(s) the exporter derived from the mount's equations
+(`mountfmi.mounts`), so every linear mount of the catalogue has these closed forms,
+whether or not the library has a two-mass FMU of it. With kT(s) = kt + ct s,
 in the Laplace domain, displacements from the static equilibrium (no gravity):
 
     body:   M s^2 X   = -k(s) (X - W)
@@ -26,7 +29,7 @@ The series mount and type I have k(0) = 0: D(0) = 0 and X/R is 0/0 at s = 0
 function here is meant for s != 0 (frequencies > 0).
 
 The checked counterpart is the linearised FMU: tests/test_twomass.py compares every
-output of the four FMUs with these forms to 1e-8 relative from 0.1 to 100 Hz.
+output of the two-mass FMUs with these forms to 1e-8 relative from 0.1 to 100 Hz.
 """
 from __future__ import annotations
 
@@ -36,19 +39,24 @@ from typing import Mapping
 import numpy as np
 
 from . import closedform as cf
+from . import mounts
 from . import parameters
 
-__all__ = ["MOUNTS", "FMU_NAMES", "OUTPUTS", "WHEEL_DEFAULTS", "DEFAULTS", "split_parameters",
+__all__ = ["two_mass_mounts", "fmu_name", "OUTPUTS", "WHEEL_DEFAULTS", "DEFAULTS", "split_parameters",
            "responses_s", "frequency_response", "transmissibility", "mode_frequencies_hz",
            "modes",
            "static_wheel_load"]
 
-MOUNTS = cf.MOUNTS  # parallel, series, typeI, typeII
 
-#: The FMU of each mount (Modelica class MountFMI.FMUs.<name>).
-FMU_NAMES: Mapping[str, str] = MappingProxyType({
-    "parallel": "TwoMassQuarterCarParallel", "series": "TwoMassQuarterCarSeries",
-    "typeI": "TwoMassQuarterCarTypeI", "typeII": "TwoMassQuarterCarTypeII"})
+
+def two_mass_mounts(fmu_dir=None) -> tuple:
+    """The catalogue's mounts with a two-mass quarter-car FMU."""
+    return mounts.catalogue(fmu_dir).with_role("twoMassQuarterCar")
+
+
+def fmu_name(mount: str, fmu_dir=None) -> str:
+    """The two-mass quarter-car FMU of a mount (Modelica class MountFMI.FMUs.<name>)."""
+    return mounts.get(mount, fmu_dir).fmu("twoMassQuarterCar")
 
 #: Outputs of the FMUs, per unit road displacement in `responses_s`.
 OUTPUTS = ("s_body", "a_body", "s_wheel", "travel", "f_tyre")
@@ -65,16 +73,19 @@ _WHEEL = MappingProxyType({
     "kt": parameters.Limit(WHEEL_DEFAULTS["kt"], "N/m"),
     "ct": parameters.Limit(WHEEL_DEFAULTS["ct"], "N s/m", closed=True)})
 
-DEFAULTS: Mapping[str, float] = MappingProxyType({**cf.DEFAULTS, **WHEEL_DEFAULTS})
+#: The body mass of the article and the wheel defaults (the mount's defaults are its
+#: FMUs', mountfmi.mounts).
+DEFAULTS: Mapping[str, float] = MappingProxyType({"M": cf.ARTICLE_VALUES["M"],
+                                                  **WHEEL_DEFAULTS})
 
 
 def split_parameters(mount: str, **params) -> tuple[dict, dict]:
     """(mount parameters with M, wheel parameters m_u/kt/ct), defaults filled, checked.
 
-    The mount's names follow closedform (M, K, C and Cd or Kd, all > 0); m_u and kt must
-    be > 0, ct >= 0 (0: an undamped tyre).
+    The mount's names and limits are the catalogue's (M, K, C and Cd or Kd, all > 0 for
+    the shipped ones); m_u and kt must be > 0, ct >= 0 (0: an undamped tyre).
     """
-    spec = {**parameters.table_of(mount, cf.MOUNTS), **_WHEEL}
+    spec = {**parameters.table_of(mount), **_WHEEL}
     p = parameters.check(mount, params, table=spec, arrays=True)
     wheel = {name: p.pop(name) for name in _WHEEL}
     return p, wheel
@@ -91,7 +102,7 @@ def responses_s(mount: str, s, **params) -> dict:
     s = np.asarray(s, dtype=complex)
     M, mu = mp["M"], wp["m_u"]
     mount_params = {k: v for k, v in mp.items()}
-    k = cf.dynamic_stiffness(mount, s, **mount_params)
+    k = mounts.get(mount).dynamic_stiffness(s, **mount_params)
     kT = wp["kt"] + wp["ct"] * s
     Ms2 = M * s**2
     D = Ms2 * k + (Ms2 + k) * (mu * s**2 + kT)
@@ -137,18 +148,8 @@ def modes(mount: str, **params) -> list:
 def _oscillatory_poles(mount: str, **params) -> np.ndarray:
     mp, wp = split_parameters(mount, **params)
     M, mu, kt, ct = mp["M"], wp["m_u"], wp["kt"], wp["ct"]
-    K, C = mp["K"], mp["C"]
-    # k = n/d as polynomials in s (highest power first)
-    if mount == "parallel":
-        n, d = [C, K], [1.0]
-    elif mount == "series":
-        n, d = [K * C, 0.0], [C, K]
-    elif mount == "typeI":
-        Cd = mp["Cd"]
-        n, d = np.polymul([Cd, K], [C, 0.0]), [Cd + C, K]
-    else:
-        Kd = mp["Kd"]
-        n, d = [K * C, K * Kd], [C, K + Kd]
+    # k = n/d as polynomials in s (highest power first): the catalogue's derived k(s)
+    n, d = mounts.get(mount).polynomials("stiffness", **mp)
     Ms2 = [M, 0.0, 0.0]
     wheel = [mu, ct, kt]
     # D * d = Ms2 n + (Ms2 d + n) wheel

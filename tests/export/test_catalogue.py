@@ -64,7 +64,8 @@ def build_error(lib, cls):
 def test_the_library_declares_the_five_mounts_and_the_shared_parts():
     cat = package.read_catalogue(frontend.load_library(package.DEFAULT_LIBRARY))
     mounts = cat.mounts()
-    assert list(mounts) == list(FIVE)
+    # the shipped five first, in package order; a mount added to the library follows
+    assert list(mounts)[:len(FIVE)] == list(FIVE)
     for m, idents in FIVE.items():
         assert [mounts[m][r] for r in catalogue.MOUNT_ROLES] == list(idents)
         assert mounts[m]["description"]
@@ -72,22 +73,26 @@ def test_the_library_declares_the_five_mounts_and_the_shared_parts():
     assert cat.body_parameters == ("M",)
 
 
-def test_the_manifest_lists_exactly_the_five_mounts_with_their_fmus():
+def test_the_manifest_lists_exactly_the_library_mounts_with_their_fmus():
     out = package.DEFAULT_OUT
     manifest = json.loads((out / "manifest.json").read_text())
-    assert set(manifest["mounts"]) == set(FIVE)
+    declared = package.read_catalogue(frontend.load_library(package.DEFAULT_LIBRARY)).mounts()
+    assert manifest["mounts"] == declared
+    assert set(FIVE) <= set(manifest["mounts"])
     assert manifest["roles"] == {"body": "Body", "baseExcitation": "BaseExcitation"}
     for m, entry in manifest["mounts"].items():
         for role in catalogue.MOUNT_ROLES:
             ident = entry[role]
-            assert ident == FIVE[m][catalogue.MOUNT_ROLES.index(role)]
+            if m in FIVE:
+                assert ident == FIVE[m][catalogue.MOUNT_ROLES.index(role)]
             if ident is None:
                 continue
             assert (out / f"{ident}.fmu").is_file() and (out / "fmi3" / f"{ident}.fmu").is_file()
             for key in ("models", "fmi3_models"):
                 e = manifest[key][ident]
                 assert e["catalogue"] == {"mount": m, "role": role}
-                assert e["linear"] is (True if role in transfer.ROLE_TRANSFER else None)
+                if m in FIVE:   # the shipped mounts are linear (a new one may not be)
+                    assert e["linear"] is (True if role in transfer.ROLE_TRANSFER else None)
     for role, ident in manifest["roles"].items():
         assert manifest["models"][ident]["catalogue"] == {"mount": None, "role": role}
         assert manifest["models"][ident]["transfer"] is None
@@ -303,7 +308,8 @@ def test_new_mounts_written_in_modelica_only_build_into_the_catalogue(library, t
         assert prog["catalogue"] == {"mount": "progressive", "role": "forceElement"}
         assert prog["linear"] is False and prog["transfer"] is None
         assert plain["catalogue"] is None and plain["linear"] is None and plain["transfer"] is None
-    assert list(manifest["mounts"]) == [*FIVE, "progressive", "zener"]
+    shipped = package.read_catalogue(frontend.load_library(package.DEFAULT_LIBRARY)).mounts()
+    assert list(manifest["mounts"]) == [*shipped, "progressive", "zener"]
     assert manifest["mounts"]["progressive"]["forceElement"] == "ProgressiveMount"
     assert manifest["mounts"]["zener"] == {
         "description": "Zener mount (Kp beside K - node - C) as a force element: flange "

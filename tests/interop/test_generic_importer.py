@@ -14,9 +14,10 @@ on the stitched quarter car BaseExcitation -> <mount> -> Body (base s, v -> moun
 body s, v -> mount s_b, v_b; mount f_b -> body f).  Every input uses the previous
 communication point's values, so the body -> mount -> body loop is no algebraic loop.
 
-The reference is independent of every FMU: the exact zero-state response of the closed-form
-T(s) = k(s)/(M s^2 + k(s)) (closedform.py; type III, which closedform.py lacks, from its
-k(s) = (K + Cd s)(Kd + C s)/(K + Cd s + Kd + C s)) to the base sine switched on at t = 0,
+The reference is independent of every FMU's numerics: the exact zero-state response of
+the closed-form T(s) = k(s)/(M s^2 + k(s)) (the catalogue's, derived by the exporter from
+each linear mount's equations; tests/test_mounts.py checks it against the article's hand
+forms) to the base sine switched on at t = 0,
 computed with the matrix exponential of the transfer function's state space augmented by
 the sine's oscillator (exact on the grid, repeated poles such as the series mount's
 critically damped double pole at -8 1/s included).  That this is the system the FMUs model
@@ -42,8 +43,7 @@ import pytest
 from scipy.linalg import expm
 from scipy.signal import tf2ss
 
-from mountfmi.cosim.assembly import MOUNT_FMUS, QUARTER_CAR_FMUS
-from mountfmi import closedform
+from mountfmi import mounts
 from mountfmi.export import package
 from mountfmi.fmu import instantiate, open_fmu
 
@@ -57,7 +57,9 @@ FREQS = (1.27, 5.0)
 ORDER_1_MIN = 1.8
 ORDER_0_BAND = (0.8, 1.2)
 
-MOUNT_FMU, QUARTER_CAR_FMU = MOUNT_FMUS, QUARTER_CAR_FMUS   # the harness's catalogue
+#: The linear mounts of the catalogue (the reference is their exact T(s)) -> force element.
+MOUNT_FMU = {m.name: m.force_element for m in mounts.catalogue(FMUS)
+             if not m.no_closed_form and m.force_element}
 
 # (source FMU, output) -> (destination FMU, input); "mount" is the mount FMU
 CONNECTIONS = [("base", "s", "mount", "s_a"), ("base", "v", "mount", "v_a"),
@@ -68,15 +70,9 @@ CONNECTIONS = [("base", "s", "mount", "s_a"), ("base", "v", "mount", "v_a"),
 # --------------------------------------------------------------------- the reference
 
 def transfer_function(mount: str):
-    """(num, den) of T(s) at the article's parameters."""
-    if mount != "typeIII":
-        return closedform.tf_polynomials(mount)
-    p = closedform.DEFAULTS
-    k1 = np.array([p["Cd"], p["K"]])           # K parallel Cd (body side)
-    k2 = np.array([p["C"], p["Kd"]])           # C parallel Kd (base side)
-    num = np.polymul(k1, k2)                   # k = k1 k2 / (k1 + k2)
-    den = np.polyadd(np.polymul([p["M"], 0.0, 0.0], np.polyadd(k1, k2)), num)
-    return num, den
+    """(num, den) of T(s) at the FMUs' defaults: the exact T(s) of the catalogue."""
+    m = mounts.get(mount, FMUS)
+    return m.polynomials(**m.defaults)
 
 
 def exact_body_position(mount: str, f: float, t: np.ndarray) -> np.ndarray:
@@ -191,7 +187,7 @@ def test_reference_is_the_monolithic_quarter_car(mount):
     type I at 1.27 Hz, h = 1 ms, order 1)."""
     h = 1e-3
     for f in FREQS:
-        loaded, qc = _start(QUARTER_CAR_FMU[mount], "quarter-car")
+        loaded, qc = _start(mounts.get(mount, FMUS).quarter_car, "quarter-car")
         qc.exitInitializationMode()
         w = 2 * np.pi * f
         n = int(round(STOP / h))

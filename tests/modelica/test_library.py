@@ -181,8 +181,18 @@ def fmu_classes_in_package(tree):
     return [c for c in frontend.find_class(tree, "MountFMI.FMUs").classes]
 
 
-def test_fmu_package_has_exactly_the_agreed_classes(tree):
-    assert sorted(fmu_classes_in_package(tree)) == sorted(FMU_SPECS)
+def test_fmu_package_has_the_agreed_classes_and_the_manifest_describes_every_one(tree):
+    """The shipped classes keep their agreed interface (FMU_SPECS); a class added to the
+    library (a new mount) is fine once the build has written it into the manifest, the
+    catalogue the harness reads -- the list of classes is the library's, not this test's."""
+    import json
+    classes = set(fmu_classes_in_package(tree))
+    assert set(FMU_SPECS) <= classes
+    manifest = json.loads((LIBRARY.parents[1] / "fmus" / "manifest.json").read_text())
+    assert classes == set(manifest["models"]), (
+        "classes of MountFMI.FMUs without a built FMU (run python -m mountfmi build): "
+        f"{sorted(classes - set(manifest['models']))}; FMUs without a class: "
+        f"{sorted(set(manifest['models']) - classes)}")
 
 
 @pytest.mark.parametrize("fmu", sorted(FMU_SPECS))

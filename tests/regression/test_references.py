@@ -36,14 +36,15 @@ def test_references_are_not_overwritten_unless_asked(tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["Body_in.csv", "Body_ref.csv", "Body_ref.opt"]
 
 
-@pytest.mark.parametrize("spec", regression.CURVES, ids=lambda c: f"{c[0]}-{c[1]}-{c[2]}")
+@pytest.mark.parametrize("spec", regression.curves(), ids=lambda c: f"{c[0]}-{c[1]}-{c[2]}")
 def test_transmissibility_curve_reproduces_its_reference(spec):
     problems = regression.compare_curve(*spec)
     assert not problems, "\n".join(problems)
 
 
 def test_transmissibility_reference_check_bites():
-    mount, assembly, method, grid = regression.CURVES[1]  # series, monolithic multisine
+    mount, assembly, method, grid = next(c for c in regression.curves()
+                                         if c[:3] == ("series", "monolithic", "multisine"))
     problems = regression.compare_curve(mount, assembly, method, grid,
                                         params={"K": 16000 * 1.01})
     assert problems and "from its reference" in problems[0]

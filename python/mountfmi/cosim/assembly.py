@@ -15,7 +15,9 @@ External inputs drive an FMU input from a harness signal (any object with
 MountFMI vendor annotation, e.g. ``s_a -> v_a``), the derivative input is driven from the
 signal's next derivative automatically; it must then not be connected.
 
-`quarter_car` builds the three standard quarter-car assemblies.
+`quarter_car` builds the three standard quarter-car assemblies of any mount of the
+catalogue (mountfmi.mounts: which FMU is the mount's force element, its quarter car, the
+body and the base excitation).
 """
 from __future__ import annotations
 
@@ -29,24 +31,16 @@ from typing import Mapping, Sequence
 
 import networkx as nx
 
+from .. import mounts
 from ..fmu import FMUError, LoadedFMU, open_fmu
 from ..parameters import any_mount, check as check_parameters
 
 __all__ = ["AssemblyError", "Component", "Connection", "ExternalInput", "Assembly",
-           "FMUInfo", "fmu_info", "quarter_car", "MOUNT_FMUS", "QUARTER_CAR_FMUS",
-           "default_fmu_dir"]
+           "FMUInfo", "fmu_info", "quarter_car", "default_fmu_dir"]
 
 
 class AssemblyError(ValueError):
     """An assembly that cannot be run; the message names the offending variable."""
-
-
-MOUNT_FMUS = {"parallel": "ParallelMount", "series": "SeriesMount",
-              "typeI": "ExtendedSeriesTypeI", "typeII": "ExtendedSeriesTypeII",
-              "typeIII": "ExtendedSeriesTypeIII"}
-QUARTER_CAR_FMUS = {"parallel": "QuarterCarParallel", "series": "QuarterCarSeries",
-                    "typeI": "QuarterCarTypeI", "typeII": "QuarterCarTypeII",
-                    "typeIII": "QuarterCarTypeIII"}
 
 
 # ----------------------------------------------------------------------------- data
@@ -436,39 +430,52 @@ def quarter_car(mount: str, assembly: str = "stitched", params: Mapping[str, flo
       ``mount.s_a`` (``v_a`` follows from the signal's derivative).
     * ``"monolithic"``: the QuarterCar FMU, ExternalInput on ``car.s_base``.
 
-    Parameters: M goes to the body (or the quarter car), K, C, Cd, Kd to the mount.
-    Components are named "base", "mount", "body" (or "car", with aliases body.s/v/a and
-    mount.f_b so the same names can be recorded from every assembly).
+    Parameters: the body's (M, its FMU's) go to the body, the mount's own (K, C, Cd,
+    Kd, or whatever its force element declares) to the mount; the monolithic quarter car
+    takes both. Components are named "base", "mount", "body" (or "car", with aliases
+    body.s/v/a and mount.f_b so the same names can be recorded from every assembly).
     """
-    if mount not in MOUNT_FMUS:
-        raise AssemblyError(f"unknown mount {mount!r}; expected one of {tuple(MOUNT_FMUS)}")
     d = Path(fmu_dir) if fmu_dir is not None else default_fmu_dir()
     if not d.is_dir() and not d.is_absolute():
         d = Path(__file__).resolve().parents[3] / d
+    try:
+        m = mounts.get(mount, d)
+        body_names = {p.name for p in m.body_parameters}
+        names = any_mount(d)
+    except mounts.CatalogueError as exc:
+        raise AssemblyError(str(exc)) from None
     params = dict(params or {})
-    # names any mount takes (the FMU then says which it lacks); the values go to the FMUs
-    # as given, which report their own errors (M = 0: "M must be non-zero")
-    check_parameters(mount, params, table=any_mount(), defaults=False, values=False,
+    # names any mount of the catalogue takes (the FMU then says which it lacks); the values
+    # go to the FMUs as given, which report their own errors (M = 0: "M must be non-zero")
+    check_parameters(mount, params, table=names, defaults=False, values=False,
                      error=AssemblyError,
                      messages={"name": "unknown quarter-car parameter {name!r} ({allowed})"})
-    body_p = {k: v for k, v in params.items() if k == "M"}
-    mount_p = {k: v for k, v in params.items() if k != "M"}
+    body_p = {k: v for k, v in params.items() if k in body_names}
+    mount_p = {k: v for k, v in params.items() if k not in body_names}
+    try:
+        fmus = {role: d / f"{m.fmu(role)}.fmu"
+                for role in mounts.ASSEMBLY_ROLES.get(assembly, ())}
+    except mounts.CatalogueError as exc:
+        raise AssemblyError(str(exc)) from None
     if base is None and assembly != "stitched":
         from ..excitation import Sine
         base = Sine(amplitude=0.01, frequency_hz=1.0)
     if assembly == "monolithic":
-        car = Component("car", d / f"{QUARTER_CAR_FMUS[mount]}.fmu", params)
+        car = Component("car", fmus["quarterCar"], params)
         _check_mount_params(car, mount)
         return Assembly([car], [], [ExternalInput("car.s_base", base)],
                         aliases={"body.s": "car.s_body", "body.v": "car.v_body",
                                  "body.a": "car.a_body", "mount.f_b": "car.f_mount"})
-    mount_c = Component("mount", d / f"{MOUNT_FMUS[mount]}.fmu", mount_p)
-    body_c = Component("body", d / "Body.fmu", body_p)
+    if assembly not in mounts.ASSEMBLY_ROLES:
+        raise AssemblyError(f"unknown quarter-car assembly {assembly!r}; expected 'stitched', "
+                            "'stitched-external' or 'monolithic'")
+    mount_c = Component("mount", fmus["forceElement"], mount_p)
+    body_c = Component("body", fmus["body"], body_p)
     _check_mount_params(mount_c, mount)
     body_links = [Connection("body.s", "mount.s_b"), Connection("body.v", "mount.v_b"),
                   Connection("mount.f_b", "body.f")]
     if assembly == "stitched":
-        base_c = Component("base", d / "BaseExcitation.fmu", _sine_parameters(base))
+        base_c = Component("base", fmus["baseExcitation"], _sine_parameters(base))
         return Assembly([base_c, mount_c, body_c],
                         [Connection("base.s", "mount.s_a"), Connection("base.v", "mount.v_a")]
                         + body_links)

@@ -5,13 +5,13 @@
         -> TransmissibilityResult
 
 is the single entry point used by `python -m mountfmi run` and by the sweep. The mount
-is one of MOUNTS, the assembly one of ASSEMBLIES and the method one of METHODS
-(linearize, stepped-sine, multisine, chirp, impulse, random).
+is one of the catalogue's (mountfmi.mounts.names()), the assembly one of ASSEMBLIES and
+the method one of METHODS (linearize, stepped-sine, multisine, chirp, impulse, random).
 
 The package is split by what the parts are, each importing only those above it:
 
-    request   what can be asked (mounts, assemblies, methods, FMU folders, parameters,
-              frequency grids), checked before any FMU is opened
+    request   what can be asked (assemblies, methods, FMU folders, parameters, frequency
+              grids), checked before any FMU is opened; the mounts are the catalogue's
     options   the methods' options, their defaults and checks
     result    TransmissibilityResult and its CSV
     engines   the drivers: a direct single-FMU session, or a cosim.Master session
@@ -26,13 +26,12 @@ from __future__ import annotations
 
 from ..excitation import Faded
 from .cli import register_cli
-from .request import (ASSEMBLIES, FMI_VERSIONS, METHODS, MONOLITHIC_FMU, MOUNT_FMU, MOUNTS,
-                      PARAMETERS, check_fmi, default_fmu_dir, fmu_folder, parse_freq,
-                      parse_set, validate_params)
+from .request import (ASSEMBLIES, FMI_VERSIONS, METHODS, check_fmi, default_fmu_dir,
+                      fmu_folder, parse_freq, parse_set, validate_params)
 from .result import CSV_COLUMNS, TransmissibilityResult
 from .run import transmissibility
 
-__all__ = ["METHODS", "ASSEMBLIES", "MOUNTS", "PARAMETERS", "TransmissibilityResult",
+__all__ = ["METHODS", "ASSEMBLIES", "TransmissibilityResult",
            "transmissibility", "validate_params", "parse_freq", "parse_set",
            "default_fmu_dir", "register_cli", "Faded", "CSV_COLUMNS", "FMI_VERSIONS",
            "check_fmi", "fmu_folder"]

@@ -8,9 +8,19 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from .request import (ASSEMBLIES, METHODS, MOUNTS, check_fmi, default_fmu_dir, fmu_folder,
+from .. import mounts
+from .request import (ASSEMBLIES, METHODS, check_fmi, default_fmu_dir, fmu_folder,
                       parse_freq, parse_set, validate_params)
 from .run import transmissibility
+
+
+def _mount_help() -> str:
+    """The catalogue's mounts with their parameters, for --help."""
+    try:
+        cat = mounts.catalogue()
+        return "; ".join(f"{m.name} ({', '.join(m.names)})" for m in cat)
+    except mounts.CatalogueError as exc:
+        return f"(the catalogue cannot be read: {exc})"
 
 
 def register_cli(subparsers) -> None:
@@ -18,14 +28,29 @@ def register_cli(subparsers) -> None:
     p = subparsers.add_parser(
         "run", help="run one transmissibility experiment and write a CSV",
         description="Run one experiment (assembly + base signal + estimator) and write "
-                    "the transmissibility as CSV. Example: python -m mountfmi run --mount "
+                    "the transmissibility as CSV, with the exact closed form the exporter "
+                    "derived from the mount's equations (empty columns for a mount that is "
+                    "not linear). Mounts (the catalogue, fmus/manifest.json): "
+                    f"{mounts.help_list()}. Example: python -m mountfmi run --mount "
                     "series --assembly monolithic --method multisine --set C=1000 "
                     "--freq 0.1:100:200:log --out series.csv --plot series.png")
-    p.add_argument("--mount", required=True, choices=MOUNTS)
-    p.add_argument("--assembly", default="monolithic", choices=ASSEMBLIES)
-    p.add_argument("--method", default="multisine", choices=METHODS)
+    p.add_argument("--mount", required=True, metavar="MOUNT",
+                   help=f"the mount, one of the catalogue's: {mounts.help_list()} "
+                        "(the FMUs' __MountFMI declarations). Example: --mount typeII")
+    p.add_argument("--assembly", default="monolithic", choices=ASSEMBLIES,
+                   metavar="|".join(ASSEMBLIES),
+                   help="which FMUs make the quarter car: monolithic (the mount's QuarterCar "
+                        "FMU, default), stitched (BaseExcitation -> force element -> Body, "
+                        "sine methods: stepped-sine, linearize) or stitched-external (force "
+                        "element + Body, the base motion from the harness). "
+                        "Example: --assembly stitched")
+    p.add_argument("--method", default="multisine", choices=METHODS, metavar="|".join(METHODS),
+                   help="how T is estimated: linearize (exact, from the FMUs' directional "
+                        "derivatives), stepped-sine, multisine (default), chirp, impulse or "
+                        "random. Example: --method stepped-sine")
     p.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
-                   help="mount parameter (M, K, C, Cd, Kd), repeatable")
+                   help="a parameter of the mount's quarter car, repeatable; the mounts "
+                        f"take: {_mount_help()}. Example: --set C=400")
     p.add_argument("--freq", default="0.1:100:200:log", metavar="START:STOP:N:log|lin",
                    help="frequency grid in Hz (default 0.1:100:200:log)")
     p.add_argument("--out", required=True, help="CSV file to write")
@@ -44,9 +69,16 @@ def _cmd_run(args) -> int:
         fmi = check_fmi(args.fmi)
     except ValueError:
         raise UsageError(f"run: --fmi {args.fmi!r}: expected 2 or 3") from None
+    fmu_dir = Path(args.fmu_dir) if args.fmu_dir else default_fmu_dir()
+    if not fmu_dir.is_dir():
+        raise UsageError(f"run: --fmu-dir {fmu_dir} is not a folder")
+    try:
+        mounts.get(args.mount, fmu_folder(fmu_dir, fmi))
+    except mounts.CatalogueError as exc:
+        raise UsageError(f"run: --mount {args.mount}: {exc}") from None
     try:
         freqs = parse_freq(args.freq)
-        params = validate_params(args.mount, parse_set(args.set))
+        params = validate_params(args.mount, parse_set(args.set), fmu_folder(fmu_dir, fmi))
     except ValueError as exc:
         raise UsageError(f"run: {exc}") from None
     out = Path(args.out)
@@ -57,9 +89,6 @@ def _cmd_run(args) -> int:
         if pp.suffix.lower() not in (".png", ".pdf", ".svg"):
             raise UsageError(f"run: --plot {pp}: use a .png, .pdf or .svg file name")
     options = {}
-    fmu_dir = Path(args.fmu_dir) if args.fmu_dir else default_fmu_dir()
-    if not fmu_dir.is_dir():
-        raise UsageError(f"run: --fmu-dir {fmu_dir} is not a folder")
     if fmi == 3 and not fmu_folder(fmu_dir, 3).is_dir():
         raise UsageError(f"run: --fmi 3: {fmu_folder(fmu_dir, 3)} (the FMI 3 FMUs) is not a folder")
     if fmi == 3:
@@ -94,6 +123,8 @@ def _cmd_run(args) -> int:
         print(f"largest error against {res.info.get('closed_form_source', 'the reference')}: "
               f"|T| {100 * res.max_magnitude_error:.4f} %, phase "
               f"{res.max_phase_error_deg:.4f} deg")
+    elif res.info.get("no_closed_form"):
+        print(f"{res.info['no_closed_form']} (the CSV's closed_form_* columns are empty)")
     for w in res.info.get("warnings", []):
         print(f"warning: {w}", file=sys.stderr)
     return 0

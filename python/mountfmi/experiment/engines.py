@@ -19,7 +19,7 @@ from typing import Optional
 import numpy as np
 
 from .. import excitation as ex
-from .request import MONOLITHIC_FMU
+from .. import mounts
 
 
 def _cubic_coefficients(w, h):
@@ -47,7 +47,7 @@ class _DirectMonolithic:
         from .. import fmu as fmu_mod
         from fmpy import fmi2
         self._fmu = fmu_mod
-        self.path = Path(fmu_dir) / f"{MONOLITHIC_FMU[mount]}.fmu"
+        self.path = Path(fmu_dir) / f"{mounts.get(mount, fmu_dir).fmu('quarterCar')}.fmu"
         self.lf = fmu_mod.open_fmu(self.path, "cs")
         self.fmi = self.lf.fmi_major
         self.inst = fmu_mod.instantiate(self.lf, "cs", "experiment")

@@ -36,10 +36,9 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import closedform as cf
 from .. import estimate as est
 from .. import excitation as ex
-from .request import MONOLITHIC_FMU, MOUNT_FMU
+from .. import mounts
 
 
 def _bands(freqs, ratio):
@@ -358,7 +357,8 @@ def _method_random(eng, freqs, o, info):
 
 def linearize_monolithic(mount, params, fmu_dir, freqs):
     from .. import fmu as fmu_mod
-    lin = fmu_mod.linearize(Path(fmu_dir) / f"{MONOLITHIC_FMU[mount]}.fmu", params)
+    m = mounts.get(mount, fmu_dir)
+    lin = fmu_mod.linearize(Path(fmu_dir) / f"{m.fmu('quarterCar')}.fmu", params)
     return lin.frequency_response(freqs, "s_base", "s_body")
 
 
@@ -366,9 +366,12 @@ def linearize_stitched(mount, params, fmu_dir, freqs):
     """Mount and Body FMUs linearised separately and coupled in the frequency domain:
     X = G_body F_b, F_b = G_a Y + G_b X  ->  X / Y = G_body G_a / (1 - G_body G_b)."""
     from .. import fmu as fmu_mod
-    mp = {k: v for k, v in params.items() if k != "M"}
-    lm = fmu_mod.linearize(Path(fmu_dir) / f"{MOUNT_FMU[mount]}.fmu", mp)
-    lb = fmu_mod.linearize(Path(fmu_dir) / "Body.fmu", {"M": params["M"]})
+    m = mounts.get(mount, fmu_dir)
+    body = {p.name for p in m.body_parameters}
+    mp = {k: v for k, v in params.items() if k not in body}
+    lm = fmu_mod.linearize(Path(fmu_dir) / f"{m.fmu('forceElement')}.fmu", mp)
+    lb = fmu_mod.linearize(Path(fmu_dir) / f"{m.fmu('body')}.fmu",
+                           {k: v for k, v in params.items() if k in body})
     Ga = lm.frequency_response(freqs, "s_a", "f_b")
     Gb = lm.frequency_response(freqs, "s_b", "f_b")
     Gm = lb.frequency_response(freqs, "f", "s")
@@ -376,12 +379,15 @@ def linearize_stitched(mount, params, fmu_dir, freqs):
 
 
 def reference(mount, params, fmu_dir, freqs, info):
-    if mount in cf.MOUNTS:
-        info["closed_form_source"] = "closedform.transmissibility"
-        return cf.transmissibility(mount, freqs, **params)
-    info["closed_form_source"] = (f"linearization of {MONOLITHIC_FMU[mount]}.fmu "
-                                  "(typeIII has no closed form in closedform.py)")
-    return linearize_monolithic(mount, params, fmu_dir, freqs)
+    """The closed_form_* reference: the exact T(s) the exporter derived from the mount's
+    own equations (the catalogue's); None, and info["no_closed_form"] saying so, for a
+    mount whose equations are not linear."""
+    m = mounts.get(mount, fmu_dir)
+    if m.no_closed_form:
+        info["no_closed_form"] = m.no_closed_form
+        return None
+    info["closed_form_source"] = m.closed_form_source
+    return m.transmissibility(freqs, **params)
 
 
 RUNNERS = {"stepped-sine": _method_stepped_sine, "multisine": _method_multisine,

@@ -1,51 +1,39 @@
 """What an experiment can be asked for, checked before any FMU is opened.
 
-The mounts, assemblies and methods, which FMU files each mount uses, the FMU folders
-(FMI 2 and 3), the mount parameters (mountfmi.parameters, the one check) and the
-frequency grid and NAME=VALUE syntax of the command line: a bad request fails here with
-a message naming what is wrong, not deep inside a driver.
+The assemblies and methods, the FMU folders (FMI 2 and 3), the mount parameters
+(mountfmi.parameters, the one check, over the catalogue's tables) and the frequency grid
+and NAME=VALUE syntax of the command line: a bad request fails here with a message naming
+what is wrong, not deep inside a driver. The mounts, and which FMU files each one uses,
+are the catalogue's (mountfmi.mounts): nothing here lists them.
 """
 from __future__ import annotations
 
 import math
-import os
 from pathlib import Path
 from typing import Optional
 
 import numpy as np
 
-from .. import parameters
+from .. import mounts, parameters
 
 METHODS = ("linearize", "stepped-sine", "multisine", "chirp", "impulse", "random")
-ASSEMBLIES = ("monolithic", "stitched", "stitched-external")
-MOUNTS = tuple(parameters.MOUNTS)
-
-#: Parameter names per mount (typeIII: both sub-mount elements, Cd and Kd).
-PARAMETERS = {mount: tuple(spec) for mount, spec in parameters.MOUNTS.items()}
-
-MONOLITHIC_FMU = {"parallel": "QuarterCarParallel", "series": "QuarterCarSeries",
-                  "typeI": "QuarterCarTypeI", "typeII": "QuarterCarTypeII",
-                  "typeIII": "QuarterCarTypeIII"}
-MOUNT_FMU = {"parallel": "ParallelMount", "series": "SeriesMount",
-             "typeI": "ExtendedSeriesTypeI", "typeII": "ExtendedSeriesTypeII",
-             "typeIII": "ExtendedSeriesTypeIII"}
+ASSEMBLIES = tuple(mounts.ASSEMBLY_ROLES)   # monolithic, stitched, stitched-external
 
 
 def default_fmu_dir() -> Path:
-    """fmus/ of the repository (MOUNTFMI_FMU_DIR overrides)."""
-    env = os.environ.get("MOUNTFMI_FMU_DIR")
-    if env:
-        return Path(env)
-    return Path(__file__).resolve().parents[3] / "fmus"
+    """fmus/ of the repository (MOUNTFMI_FMU_DIR overrides): mounts.default_fmu_dir()."""
+    return mounts.default_fmu_dir()
 
 
-def validate_params(mount: str, params: Optional[dict] = None) -> dict:
-    """Defaults (closedform.DEFAULTS) filled in; names and values checked.
+def validate_params(mount: str, params: Optional[dict] = None, fmu_dir=None) -> dict:
+    """Defaults (the FMUs' start values) filled in; names and values checked against the
+    catalogue's table of the mount (mountfmi.parameters.check).
 
-    ValueError naming the mount or the offending parameter: unknown mount, a name the
-    mount does not use, a value that is not a finite number > 0.
+    ValueError naming the mount or the offending parameter: unknown mount (with the
+    known ones), a name the mount does not use, a value that is not a finite number
+    inside the FMU's declared range (> 0 for the elements the FMUs declare min = 0).
     """
-    return parameters.check(mount, params, models=MOUNTS)
+    return parameters.check(mount, params, fmu_dir=fmu_dir)
 
 
 def parse_freq(text: str) -> np.ndarray:

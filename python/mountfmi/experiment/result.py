@@ -24,9 +24,11 @@ class TransmissibilityResult:
     """One transmissibility curve T = X_body / Y_base and how it was obtained.
 
     frequency_hz: where T was estimated (multisine: the excited lines, see methods).
-    closed_form: the reference at the same frequencies (closedform for the article's
-    four mounts; the FMU linearisation for typeIII, info["closed_form_source"] says
-    which). info: method details, timings ("seconds"), settling, warnings.
+    closed_form: the reference at the same frequencies, the exact T(s) the exporter
+    derived from the mount's equations (info["closed_form_source"] says which FMU's);
+    None for a mount whose equations are not linear (info["no_closed_form"] says so, and
+    the CSV's closed_form_* cells are empty). info: method details, timings ("seconds"),
+    settling, warnings.
     """
     mount: str
     params: dict

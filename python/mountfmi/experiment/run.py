@@ -1,8 +1,8 @@
 """transmissibility(): one experiment end to end.
 
 Check the request, resolve the options that depend on the engine, build the engine, run
-the method, attach the reference (closedform, or the FMU linearisation for a mount
-without a closed form).
+the method, attach the reference (the exact transfer function the catalogue holds for
+the mount; none for a mount whose equations are not linear, and info says so).
 """
 from __future__ import annotations
 
@@ -14,8 +14,8 @@ import numpy as np
 from .engines import make_engine
 from .methods import RUNNERS, linearize_monolithic, linearize_stitched, reference
 from .options import DEFAULTS, check_options
-from .request import (ASSEMBLIES, METHODS, MONOLITHIC_FMU, MOUNT_FMU, check_fmi, fmu_folder,
-                      validate_params)
+from .. import mounts
+from .request import ASSEMBLIES, METHODS, check_fmi, fmu_folder, validate_params
 from .result import TransmissibilityResult
 
 
@@ -24,8 +24,9 @@ def transmissibility(mount: str, freq_hz, params: Optional[dict] = None,
                      fmu_dir=None, fmi=2, **options) -> TransmissibilityResult:
     """T = X_body / Y_base of one mount over freq_hz by one method on one assembly.
 
-    params: mount parameters (defaults from closedform.DEFAULTS; names checked against
-    the mount, values > 0). options (all optional): tolerance (FMU rtol; 1e-10 direct,
+    mount: one of the catalogue's (mountfmi.mounts.names(fmu_dir)). params: its
+    parameters (defaults: the FMUs' start values; names and ranges checked against the
+    catalogue's table of the mount). options (all optional): tolerance (FMU rtol; 1e-10 direct,
     1e-8 master), spp (samples per period of the highest frequency of a run; 10 direct,
     32 master), h_max, h_limit, amplitude [m]; engine ("direct" for monolithic,
     "master"); master={...} passed to cosim.Master (e.g. algorithm, extrapolation --
@@ -46,7 +47,9 @@ def transmissibility(mount: str, freq_hz, params: Optional[dict] = None,
         raise ValueError(f"unknown method {method!r}; expected one of {', '.join(METHODS)}")
     if assembly not in ASSEMBLIES:
         raise ValueError(f"unknown assembly {assembly!r}; expected one of {', '.join(ASSEMBLIES)}")
-    p = validate_params(mount, params)
+    fmi = check_fmi(fmi)
+    fmu_dir = fmu_folder(fmu_dir, fmi)
+    p = validate_params(mount, params, fmu_dir if fmu_dir.is_dir() else None)
     freqs = np.atleast_1d(np.asarray(freq_hz, dtype=float))
     if freqs.ndim != 1 or freqs.size == 0:
         raise ValueError("freq_hz must be a non-empty 1-D sequence of frequencies")
@@ -54,8 +57,6 @@ def transmissibility(mount: str, freq_hz, params: Optional[dict] = None,
         raise ValueError("frequencies must be finite and > 0 Hz")
     if np.any(np.diff(freqs) <= 0):
         raise ValueError("frequencies must be strictly increasing")
-    fmi = check_fmi(fmi)
-    fmu_dir = fmu_folder(fmu_dir, fmi)
     if not fmu_dir.is_dir():
         raise ValueError(f"FMU folder {fmu_dir} does not exist")
     engine = options.pop("engine", None)
@@ -104,13 +105,19 @@ def transmissibility(mount: str, freq_hz, params: Optional[dict] = None,
     info: dict = {"fmi": fmi}
     t0 = time.perf_counter()
     coherence = None
+    cat_mount = mounts.get(mount, fmu_dir)
+    # the FMUs of the run (CatalogueError now if the library declares no class of a role
+    # it needs); linearising the stitched assembly needs no base excitation
+    cat_mount.fmus("stitched-external" if method == "linearize" and assembly != "monolithic"
+                   else assembly)
     if method == "linearize":
         if assembly == "monolithic":
             H = linearize_monolithic(mount, p, fmu_dir, freqs)
-            info["linearized"] = f"{MONOLITHIC_FMU[mount]}.fmu directional derivatives"
+            info["linearized"] = f"{cat_mount.quarter_car}.fmu directional derivatives"
         else:
             H = linearize_stitched(mount, p, fmu_dir, freqs)
-            info["linearized"] = (f"{MOUNT_FMU[mount]}.fmu and Body.fmu linearised "
+            info["linearized"] = (f"{cat_mount.force_element}.fmu and "
+                                  f"{cat_mount.fmu('body')}.fmu linearised "
                                   "separately, coupled in the frequency domain (the base "
                                   "is a source and needs no linearisation)")
         f_out = freqs
