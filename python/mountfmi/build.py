@@ -96,7 +96,7 @@ def _cmd_build(args) -> int:
             raise _usage()(f"build: {exc}") from None
         for p in problems:
             print(p, file=sys.stderr)
-        print("FMUs are fresh" if not problems else f"{len(problems)} stale FMU(s)")
+        print("FMUs are fresh" if not problems else f"stale: {len(problems)} problem(s), each with the command that fixes it")
         return 1 if problems else 0
     if args.list:
         from .export import frontend

@@ -355,7 +355,7 @@ def test_the_manifest_fields_are_checked_for_freshness(tmp_path):
         "manifest.json: the entry of SeriesMount is stale (transfer) -- run "
         "`python -m mountfmi build SeriesMount`",
         'manifest.json: the catalogue\'s "mounts" is not what the library declares now -- '
-        "run `python -m mountfmi build --fmi 2,3`"]
+        "run `python -m mountfmi build`"]
 
 
 def test_build_without_fmi_builds_both_versions(tmp_path, capsys):

@@ -96,3 +96,40 @@ def test_generated_code_does_not_depend_on_the_hash_seed():
     outs = {subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
                            env={**os.environ, "PYTHONHASHSEED": seed}).stdout for seed in ("1", "2", "3")}
     assert len(outs) == 1
+
+
+def test_the_whole_manifest_is_what_a_build_writes(tmp_path, monkeypatch):
+    """The manifest is the catalogue: besides each entry, its record of what built the
+    folder ("built_from": library and exporter) and of the pinned tools ("generator") are
+    checked, and no entry carries a field a build does not write."""
+    import json
+    fmus = tmp_path / "fmus"
+    (fmus / "fmi3").mkdir(parents=True)
+    keep = ("Body", "SeriesMount")
+    manifest = json.loads((package.DEFAULT_OUT / "manifest.json").read_text())
+    for key in ("models", "fmi3_models"):
+        manifest[key] = {k: v for k, v in manifest[key].items() if k in keep}
+    for m in keep:
+        shutil.copy(package.DEFAULT_OUT / f"{m}.fmu", fmus)
+        shutil.copy(package.DEFAULT_OUT / "fmi3" / f"{m}.fmu", fmus / "fmi3")
+    monkeypatch.setattr(package, "list_models", lambda tree, pkg=package.DEFAULT_PACKAGE:
+                        [f"{package.DEFAULT_PACKAGE}.{m}" for m in keep])
+
+    def check(edit):
+        m = json.loads(json.dumps(manifest))
+        edit(m)
+        (fmus / "manifest.json").write_text(json.dumps(m))
+        return package.check_fresh(fmus, compare_binaries=False)
+
+    assert check(lambda m: None) == []
+    assert manifest["built_from"] == package.built_from()
+    assert all("exporter_sha256" not in e for e in manifest["models"].values())
+    problems = check(lambda m: m["built_from"].update(exporter_sha256="0" * 64))
+    assert problems == ['manifest.json: "built_from" is not the library and exporter now (the '
+                        'FMUs are byte-fresh; the record of what built them is not) -- run '
+                        '`python -m mountfmi build`']
+    problems = check(lambda m: m["generator"].update(sympy="1.0"))
+    assert len(problems) == 1 and "sympy 1.0 (installed: 1.14.0)" in problems[0]
+    problems = check(lambda m: m["models"]["Body"].update(library_sha256="x"))
+    assert problems == ["manifest.json: the entry of Body is stale (unknown field "
+                        "library_sha256) -- run `python -m mountfmi build Body`"]

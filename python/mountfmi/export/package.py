@@ -430,20 +430,38 @@ def _finish(prepared, out_dir: Path, extra_flags=(), targets=tuple(toolchain.TAR
                        described)
 
 
-def _manifest_entry(res: BuildResult, lib_hash: str, exp_hash: str) -> dict:
-    return _entry_of(res.path, res.name, res.guid, res.states, lib_hash, exp_hash,
-                     res.described)
+def _manifest_entry(res: BuildResult) -> dict:
+    return _entry_of(res.path, res.name, res.guid, res.states, res.described)
 
 
-def _entry_of(path: Path, name: str, guid: str, states: list[str], lib_hash: str,
-              exp_hash: str, described: dict | None = None) -> dict:
+def generator() -> dict:
+    """The tools whose versions decide the FMUs' bytes and the stored transfer functions
+    (all pinned in pyproject.toml); the manifest records them and check_fresh compares.
+    SymPy is needed to derive them: without it, a ToolchainError naming the package."""
+    try:
+        import sympy
+    except ImportError:
+        raise toolchain.ToolchainError(
+            "the exporter derives the mounts' transfer functions with SymPy, which is not "
+            "installed: pip install sympy==1.14.0 (or pip install -e '.[build]')") from None
+    return {"pymoca": pymoca.__version__, "casadi": casadi.__version__,
+            "sympy": sympy.__version__, "ziglang": toolchain.ZIGLANG_VERSION}
+
+
+def built_from(library: Path = DEFAULT_LIBRARY) -> dict:
+    """What the FMUs were last built from: the library and the exporter (one record for
+    the whole folder, so a rebuild that leaves the FMUs as they are changes two lines)."""
+    return {"library_sha256": library_hash(library), "exporter_sha256": exporter_hash()}
+
+
+def _entry_of(path: Path, name: str, guid: str, states: list[str],
+              described: dict | None = None) -> dict:
     with zipfile.ZipFile(path) as z:
         md = z.read("modelDescription.xml")
         model_c = z.read("sources/model.c")
         binaries = {n: hashlib.sha256(z.read(n)).hexdigest() for n in sorted(z.namelist())
                     if n.startswith("binaries/")}
-    return {"class": name, "guid": guid, "library_sha256": lib_hash,
-            "exporter_sha256": exp_hash,
+    return {"class": name, "guid": guid,
             "model_description_sha256": hashlib.sha256(md).hexdigest(),
             "model_c_sha256": hashlib.sha256(model_c).hexdigest(),
             "binaries_sha256": binaries,
@@ -470,6 +488,7 @@ def build_all(library: Path = DEFAULT_LIBRARY, out_dir: Path = DEFAULT_OUT,
     except ValueError as exc:
         raise BuildError(str(exc)) from None
     toolchain.zig()   # a missing toolchain is one message before any work
+    generator()
     tree = frontend.load_library(library)
     cat = read_catalogue(tree, package)   # the whole package, even for one class
     all_names = list_models(tree, package)
@@ -483,7 +502,6 @@ def build_all(library: Path = DEFAULT_LIBRARY, out_dir: Path = DEFAULT_OUT,
             wanted.append(full)
     else:
         wanted = all_names
-    lib_hash, exp_hash = library_hash(library), exporter_hash()
     results = []
     jobs = jobs or os.cpu_count() or 1
     with concurrent.futures.ThreadPoolExecutor(max_workers=jobs) as pool:
@@ -503,12 +521,11 @@ def build_all(library: Path = DEFAULT_LIBRARY, out_dir: Path = DEFAULT_OUT,
         except json.JSONDecodeError:
             pass
     manifest.setdefault("models", {})
-    manifest["generator"] = {"pymoca": pymoca.__version__, "casadi": casadi.__version__,
-                             "python": sys.version.split()[0],
-                             "ziglang": toolchain.ZIGLANG_VERSION}
+    manifest["generator"] = generator()
+    manifest["built_from"] = built_from(library)
     for r in results:
         key = MANIFEST_KEY3 if r.fmi_version == 3 else "models"
-        entry = _manifest_entry(r, lib_hash, exp_hash)
+        entry = _manifest_entry(r)
         if r.fmi_version == 3:
             entry["path"] = f"{FMI3_SUBDIR}/{r.identifier}.fmu"
         manifest.setdefault(key, {})[r.identifier] = entry
@@ -516,6 +533,9 @@ def build_all(library: Path = DEFAULT_LIBRARY, out_dir: Path = DEFAULT_OUT,
     if MANIFEST_KEY3 in manifest:
         manifest[MANIFEST_KEY3] = dict(sorted(manifest[MANIFEST_KEY3].items()))
     manifest["mounts"], manifest["roles"] = cat.mounts(), cat.roles()
+    order = ("generator", "built_from", "mounts", "roles", "models", MANIFEST_KEY3)
+    manifest = {**{k: manifest[k] for k in order if k in manifest},
+                **{k: v for k, v in manifest.items() if k not in order}}
     tmp = manifest_path.with_suffix(".json.tmp")
     tmp.write_text(json.dumps(manifest, indent=2, sort_keys=False) + "\n")
     os.replace(tmp, manifest_path)
@@ -622,41 +642,46 @@ def check_fresh(fmu_dir: Path = DEFAULT_OUT, library: Path = DEFAULT_LIBRARY,
                                     f"toolchain (ziglang {toolchain.ZIGLANG_VERSION}) -- run {cmd}")
     # last, and only for FMUs found fresh: a stale FMU's entry is stale too, one line is enough
     problems += _check_manifest(fmu_dir, entries_now, fix_for,
-                                known if models is all_models else None, cat)
+                                known if models is all_models else None, cat, library,
+                                others=bool(problems))
     return problems
 
 
-# What a manifest entry says about the FMU's content; library_sha256 and exporter_sha256
-# record the state of the whole library and exporter at the FMU's last build (provenance):
-# they change with any edit anywhere, also one that leaves this FMU's bytes as they are.
+# What a manifest entry says about the FMU (all of it: the entry is a function of the FMU
+# and the library's declarations; what the folder was built from is one top-level record)
 _CONTENT_FIELDS = ("class", "guid", "model_description_sha256", "model_c_sha256",
                    "binaries_sha256", "platform_libm", "states", "path", "catalogue",
                    "linear", "transfer")
 
 
 def _check_manifest(fmu_dir: Path, entries_now: dict, fix_for, known: set | None,
-                    cat: catalogue.Catalogue | None = None) -> list[str]:
+                    cat: catalogue.Catalogue | None = None,
+                    library: Path = DEFAULT_LIBRARY, others: bool = False) -> list[str]:
     """The manifest is the catalogue of the FMUs: every checked FMU's entry must describe
     it as a build does now (class, GUID, hashes of the modelDescription, model.c and every
     binary, catalogue declaration, linearity and transfer function), its "mounts" and
     "roles" must be the library's declarations now (`cat`), and (whole check: `known`,
-    the library's model identifiers) no entry may name a model the library does not have."""
+    the library's model identifiers) no entry may name a model the library does not have,
+    every entry must hold exactly the content fields, and "generator" and "built_from" must
+    be the installed tools and the library and exporter now: the whole manifest is what
+    `python -m mountfmi build` would write."""
     path = fmu_dir / "manifest.json"
     if not path.is_file():
-        return [f"{path} is missing -- run `python -m mountfmi build --fmi 2,3`"]
+        return [f"{path} is missing -- run `python -m mountfmi build`"]
     try:
         manifest = json.loads(path.read_text())
     except (OSError, json.JSONDecodeError) as exc:
-        return [f"{path} is unreadable ({exc}) -- run `python -m mountfmi build --fmi 2,3`"]
+        return [f"{path} is unreadable ({exc}) -- run `python -m mountfmi build`"]
     out = []
     for (v, ident), (fmu, name, guid, states, described) in sorted(entries_now.items()):
         key = MANIFEST_KEY3 if v == 3 else "models"
-        want = _entry_of(fmu, name, guid, states, "", "", described)
+        want = _entry_of(fmu, name, guid, states, described)
         if v == 3:
             want["path"] = f"{FMI3_SUBDIR}/{ident}.fmu"
         have = manifest.get(key, {}).get(ident)
         fields = (["the whole entry"] if not isinstance(have, dict) else
-                  [k for k in _CONTENT_FIELDS if want.get(k) != have.get(k)])
+                  [k for k in _CONTENT_FIELDS if want.get(k) != have.get(k)]
+                  + sorted(f"unknown field {k}" for k in set(have) - set(_CONTENT_FIELDS)))
         if fields:
             out.append(f"manifest.json: the entry of {ident}{' (FMI 3)' if v == 3 else ''} is "
                        f"stale ({', '.join(fields)}) -- run {fix_for(ident, [v])}")
@@ -664,16 +689,25 @@ def _check_manifest(fmu_dir: Path, entries_now: dict, fix_for, known: set | None
         for key, now in (("mounts", cat.mounts()), ("roles", cat.roles())):
             if manifest.get(key) != now:
                 out.append(f"manifest.json: the catalogue's \"{key}\" is not what the library "
-                           f"declares now -- run `python -m mountfmi build --fmi 2,3`")
+                           f"declares now -- run `python -m mountfmi build`")
     if known is not None:
         for key, v in (("models", 2), (MANIFEST_KEY3, 3)):
             for ident in sorted(manifest.get(key, {})):
                 if ident not in known:
                     out.append(f"manifest.json: {ident}{' (FMI 3)' if v == 3 else ''} has an "
                                f"entry but no Modelica class in {DEFAULT_PACKAGE}; remove it")
-        if manifest.get("generator", {}).get("ziglang") != toolchain.ZIGLANG_VERSION:
-            out.append(f"manifest.json: generator is not ziglang {toolchain.ZIGLANG_VERSION} "
-                       "-- run `python -m mountfmi build --fmi 2,3`")
+        gen_now, gen = generator(), manifest.get("generator") or {}
+        differ = [f"{k} {gen.get(k)} (installed: {v})" for k, v in gen_now.items()
+                  if gen.get(k) != v]
+        if differ or set(gen) - set(gen_now):
+            out.append("manifest.json: \"generator\" is not the pinned tools installed here ("
+                       + ", ".join(differ + sorted(set(gen) - set(gen_now))) + ") -- install "
+                       "them (pip install -e '.[build]') and run `python -m mountfmi build`")
+        elif not (others or out) and manifest.get("built_from") != built_from(library):
+            # (only when nothing else is stale: the fix of the other lines refreshes it)
+            out.append("manifest.json: \"built_from\" is not the library and exporter now "
+                       "(the FMUs are byte-fresh; the record of what built them is not) -- run "
+                       "`python -m mountfmi build`")
     return out
 
 
