@@ -3,7 +3,9 @@ that CI compares new results against.
 
 Per model `<Model>_in.csv` (inputs, where it has any), `<Model>_ref.csv` (outputs) and
 `<Model>_ref.opt` (StartTime, StopTime, StepSize, RelTol), simulated with fmpy's own
-`simulate_fmu` so any FMI tool can reproduce them.  The tube is
+`simulate_fmu` so any FMI tool can reproduce them.  `compare` runs an FMU on the inputs
+and options of the reference files themselves (not on this module's constants), so a
+reference folder stands on its own, as `python -m mountfmi regress` needs.  The tube is
 |y - y_ref| <= RTOL * (max y_ref - min y_ref) + ATOL at every sample: tight enough that
 K one percent off fails, loose enough for another compiler's round-off.
 """
@@ -15,10 +17,10 @@ from pathlib import Path
 
 import fmpy
 import numpy as np
-from fmpy.util import read_csv, validate_result, write_csv
+from fmpy.util import read_csv, read_ref_opt_file, validate_result, write_csv
 
 __all__ = ["REFERENCE_DIR", "RTOL", "ATOL", "inputs_for", "simulate", "write_references",
-           "compare", "Deviation", "register_cli", "curves", "curve", "write_curve_references",
+           "compare", "Deviation", "Reference", "read_reference", "undriven_inputs", "deviations", "plot", "register_cli", "curves", "curve", "write_curve_references",
            "compare_curve", "write_build_references"]
 
 REPO = Path(__file__).resolve().parents[2]
@@ -49,13 +51,66 @@ def inputs_for(md, t: np.ndarray) -> np.ndarray | None:
     return sig
 
 
-def simulate(fmu_path: Path, start_values: dict | None = None) -> tuple[np.ndarray, np.ndarray | None]:
+@dataclasses.dataclass
+class Reference:
+    """One model's cross-check reference: what to feed it, how to run it, what to expect."""
+    model: str
+    result: np.ndarray           # <Model>_ref.csv: time and the expected outputs
+    inputs: np.ndarray | None    # <Model>_in.csv (None when the model has no inputs)
+    options: dict                # <Model>_ref.opt: StartTime, StopTime, StepSize, RelTol
+
+
+def read_reference(model: str, ref_dir: Path = REFERENCE_DIR) -> Reference:
+    """The reference files of `model` in `ref_dir`: FileNotFoundError when _ref.csv or
+    _ref.opt is missing, ValueError (naming the file) when one cannot be read."""
+    ref_dir = Path(ref_dir)
+    ref_path, opt_path, in_path = (ref_dir / f"{model}{s}" for s in ("_ref.csv", "_ref.opt", "_in.csv"))
+    for path in (ref_path, opt_path):
+        if not path.is_file():
+            raise FileNotFoundError(f"no reference {path}; create it with "
+                                    "`python -m mountfmi references`")
+    data = {}
+    for path in (ref_path, in_path):
+        if path.is_file():
+            try:
+                data[path] = read_csv(str(path))
+                if not data[path].dtype.names or data[path].dtype.names[0] != "time":
+                    raise ValueError("the first column is not time")
+            except Exception as exc:  # noqa: BLE001 - read_csv raises whatever numpy does
+                raise ValueError(f"{path} is not a cross-check CSV file: "
+                                 f"{(str(exc).splitlines() or [type(exc).__name__])[0]}") from None
+    try:
+        options = read_ref_opt_file(str(opt_path))
+    except Exception as exc:  # noqa: BLE001 - fmpy raises a bare Exception
+        raise ValueError(f"{opt_path} is not a cross-check options file: {exc}") from None
+    return Reference(model, data[ref_path], data.get(in_path), options)
+
+
+def undriven_inputs(md, reference: Reference) -> list[str]:
+    """The inputs of the model `md` that the reference's _in.csv has no column for."""
+    have = reference.inputs.dtype.names if reference.inputs is not None else ()
+    return [v.name for v in md.modelVariables if v.causality == "input" and v.name not in have]
+
+
+def simulate(fmu_path: Path, start_values: dict | None = None,
+             reference: Reference | None = None) -> tuple[np.ndarray, np.ndarray | None]:
+    """(result, inputs) of fmpy's simulate_fmu: with `reference`, on its inputs and
+    options; without, on this module's test inputs (what the references are made from)."""
     md = fmpy.read_model_description(str(fmu_path))
-    t = np.round(np.arange(0.0, STOP + STEP / 2, STEP), 12)
-    sig = inputs_for(md, t)
+    if reference is None:
+        t = np.round(np.arange(0.0, STOP + STEP / 2, STEP), 12)
+        sig, start, stop, step, rtol = inputs_for(md, t), 0.0, STOP, STEP, 1e-10
+    else:
+        missing = undriven_inputs(md, reference)
+        if missing:
+            raise ValueError(f"{reference.model}_in.csv does not drive the input(s) "
+                             f"{', '.join(missing)} of {Path(fmu_path).name}")
+        o = reference.options
+        sig, start, stop, step, rtol = (reference.inputs, o["StartTime"], o["StopTime"],
+                                        o["StepSize"], o["RelTol"])
     outputs = [v.name for v in md.modelVariables if v.causality == "output"]
-    res = fmpy.simulate_fmu(str(fmu_path), start_time=0.0, stop_time=STOP, output_interval=STEP,
-                            relative_tolerance=1e-10, input=sig, output=outputs,
+    res = fmpy.simulate_fmu(str(fmu_path), start_time=start, stop_time=stop, output_interval=step,
+                            relative_tolerance=rtol, input=sig, output=outputs,
                             start_values=start_values or {})
     return res, sig
 
@@ -93,58 +148,87 @@ def write_references(fmu_dir: Path = FMU_DIR, ref_dir: Path = REFERENCE_DIR,
 @dataclasses.dataclass
 class Deviation:
     variable: str
-    time: float
+    time: float       # where the deviation is largest (nan: no comparable result)
     deviation: float
     allowed: float
 
     def __str__(self):
+        if np.isnan(self.time):
+            return f"{self.variable} is missing from the result or has another length"
         return (f"{self.variable} left the tolerance tube at t = {self.time:.4g} s by "
                 f"{self.deviation:.3g} (allowed {self.allowed:.3g})")
 
 
-def compare(fmu_path: Path, ref_dir: Path = REFERENCE_DIR, start_values: dict | None = None,
-            plot_dir: Path | None = None, rtol: float = RTOL, atol: float = ATOL):
-    """(deviations, fmpy_rel_out): empty deviations means the result is inside the tube."""
-    fmu_path = Path(fmu_path)
-    ref_path = Path(ref_dir) / f"{fmu_path.stem}_ref.csv"
-    if not ref_path.is_file():
-        raise FileNotFoundError(f"no reference {ref_path}; create it with "
-                                "`python -m mountfmi references`")
-    ref = read_csv(str(ref_path))
-    res, _ = simulate(fmu_path, start_values)
-    deviations = []
+def deviations(res: np.ndarray, ref: np.ndarray, rtol: float = RTOL,
+               atol: float = ATOL) -> list[Deviation]:
+    """Every reference variable of `res` outside the tube (at its worst sample)."""
+    out = []
     for name in ref.dtype.names[1:]:
-        y_ref, y = ref[name], res[name]
-        if y.shape != y_ref.shape:
-            deviations.append(Deviation(name, float("nan"), float("inf"), 0.0))
+        y_ref = ref[name]
+        if name not in (res.dtype.names or ()) or res[name].shape != y_ref.shape:
+            out.append(Deviation(name, float("nan"), float("inf"), 0.0))
             continue
         allowed = rtol * (y_ref.max() - y_ref.min()) + atol
-        err = np.abs(y - y_ref)
+        err = np.abs(res[name] - y_ref)
         k = int(np.argmax(err))
         if not err[k] <= allowed:
-            deviations.append(Deviation(name, float(ref["time"][k]), float(err[k]), allowed))
-    rel_out = validate_result(res, ref)
-    if deviations and plot_dir is not None:
-        _plot(fmu_path.stem, ref, res, [d.variable for d in deviations], Path(plot_dir))
-    return deviations, rel_out
+            out.append(Deviation(name, float(ref["time"][k]), float(err[k]), allowed))
+    return out
 
 
-def _plot(model: str, ref, res, names, plot_dir: Path) -> Path:
+def compare(fmu_path: Path, ref_dir: Path = REFERENCE_DIR, start_values: dict | None = None,
+            plot_dir: Path | None = None, rtol: float = RTOL, atol: float = ATOL,
+            model: str | None = None, plot_name: str | None = None):
+    """(deviations, fmpy_rel_out): empty deviations means the result is inside the tube.
+
+    The FMU (a file or an extracted folder) runs on the inputs and options of the
+    reference of `model` (default: the file's stem) in `ref_dir`; outside the tube, a
+    figure `<plot_name or model>_regression.png` goes into `plot_dir`."""
+    fmu_path = Path(fmu_path)
+    ref = read_reference(model or fmu_path.stem, ref_dir)
+    res, _ = simulate(fmu_path, start_values, ref)
+    found = deviations(res, ref.result, rtol, atol)
+    rel_out = validate_result(res, ref.result)
+    if found and plot_dir is not None:
+        plot(ref.model, ref.result, res, found, Path(plot_dir) / f"{plot_name or ref.model}_regression.png")
+    return found, rel_out
+
+
+def plot(model: str, ref, res, found: list[Deviation], path: Path) -> Path:
+    """For each variable out of the tube: result over reference and tube, and the
+    deviation against the allowed band (the tube is too thin to see on the signal)."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    plot_dir.mkdir(parents=True, exist_ok=True)
-    fig, axes = plt.subplots(len(names), 1, figsize=(8, 2.6 * len(names)), squeeze=False)
-    for ax, n in zip(axes[:, 0], names):
-        ax.plot(ref["time"], ref[n], "k-", label="reference")
-        ax.plot(res["time"], res[n], "r--", label="result")
-        ax.set_ylabel(n)
+    from .atomic import atomic_path
+
+    found = [d for d in found if not np.isnan(d.time)]
+    if not found:
+        return path
+    t = ref["time"]
+    fig, axes = plt.subplots(2 * len(found), 1, figsize=(8, 4.4 * len(found)), squeeze=False,
+                             sharex=True)
+    for i, d in enumerate(found):
+        y_ref, y = ref[d.variable], res[d.variable]
+        ax, ax_err = axes[2 * i, 0], axes[2 * i + 1, 0]
+        ax.fill_between(t, y_ref - d.allowed, y_ref + d.allowed, color="0.75", label="tube")
+        ax.plot(t, y_ref, "k-", lw=1, label="reference")
+        ax.plot(res["time"], y, "r--", lw=1, label="result")
+        ax.set_ylabel(d.variable)
         ax.legend(loc="upper right")
+        ax_err.axhspan(-d.allowed, d.allowed, color="0.75", label="tube")
+        ax_err.plot(t, y - y_ref, "r-", lw=1, label="result - reference")
+        k = int(np.argmax(np.abs(y - y_ref)))
+        ax_err.plot([t[k]], [y[k] - y_ref[k]], "ko", ms=4)
+        ax_err.set_ylabel(f"{d.variable} error")
+        ax_err.legend(loc="upper right")
     axes[-1, 0].set_xlabel("time [s]")
-    fig.suptitle(f"{model}: reference vs result")
-    path = plot_dir / f"{model}_regression.png"
-    fig.savefig(path, dpi=90)
+    fig.suptitle(f"{model}: result, reference and tolerance tube")
+    fig.tight_layout(rect=(0, 0, 1, 0.98))
+    path = Path(path)
+    with atomic_path(path, mkdir=True) as tmp:
+        fig.savefig(tmp, dpi=90, format="png")
     plt.close(fig)
     return path
 
