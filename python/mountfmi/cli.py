@@ -34,7 +34,7 @@ def _verbs():
     found = []
     import importlib
     for mod in ("build", "experiment", "sweep", "bench", "regression", "rig", "fit", "design",
-                "crosscheck"):
+                "crosscheck", "regress"):
         try:
             m = importlib.import_module(f"mountfmi.{mod}")
         except ImportError:
