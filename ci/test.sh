@@ -2,8 +2,8 @@
 # The README's test command: a fresh virtual environment, the project installed from
 # pyproject.toml with its test extras, the Debian tools the platform tests run the
 # cross-compiled FMU binaries with (Wine, qemu-user, the aarch64 C library, llvm-lipo,
-# MinGW gcc), then the whole suite on every core.  Nothing relies on packages that
-# happen to be installed on the machine.
+# MinGW gcc), then the whole suite on every core and `python -m mountfmi regress` on
+# fmus/.  Nothing relies on packages that happen to be installed on the machine.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 VENV="${MOUNTFMI_VENV:-.venv-ci}"
@@ -44,6 +44,11 @@ fi
 set +e
 "$VENV/bin/python" -m pytest tests -n "${MOUNTFMI_TEST_JOBS:-auto}" "$@"
 rc=$?
+# The regression check an importer's CI runs, on this repository's FMUs (FMI 2 and 3):
+# JUnit report in ci-output/regress.xml, a figure of any failure in ci-output/regress-plots/.
+"$VENV/bin/python" -m mountfmi regress fmus --junit ci-output/regress.xml
+regress_rc=$?
+[ "$rc" -ne 0 ] || rc=$regress_rc
 wait "$warm" || { echo "zig warm-up failed (see ci-output/warm-zig.log)"; [ "$rc" -ne 0 ] || rc=1; }
 set -e
 if [ "$rc" -eq 5 ]; then

@@ -21,6 +21,7 @@ report).
 """
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import datetime
 import socket
@@ -120,6 +121,9 @@ def run(cases: list[Case], plot_dir: Path | None = None, log=print) -> list[Outc
     for c in cases:
         t0 = time.perf_counter()
         plot_name = c.name.replace("/", "_")
+        if plot_dir is not None:   # a figure in plot_dir is always one of this run's
+            with contextlib.suppress(OSError):
+                (Path(plot_dir) / f"{plot_name}_regression.png").unlink(missing_ok=True)
         try:
             found, rel_out = regression.compare(c.unzipdir, c.ref_dir, plot_dir=plot_dir,
                                                 model=c.model, plot_name=plot_name)

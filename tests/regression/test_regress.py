@@ -99,6 +99,8 @@ def test_k_one_percent_off_in_a_rebuilt_fmu_is_caught(capsys, rebuilt_with_k_off
 
 
 def test_plots_go_where_asked_and_without_a_report(capsys, rebuilt_with_k_off, tmp_path):
+    (tmp_path / "figs").mkdir()
+    (tmp_path / "figs" / "SeriesMount_regression.png").write_bytes(b"a stale figure")
     rc, out, _ = _regress(capsys, rebuilt_with_k_off, "--plots", tmp_path / "figs")
     assert rc == 1 and " FAIL QuarterCarSeries: " in out
     assert [p.name for p in (tmp_path / "figs").iterdir()] == ["QuarterCarSeries_regression.png"]
