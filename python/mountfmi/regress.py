@@ -128,8 +128,9 @@ def run(cases: list[Case], plot_dir: Path | None = None, log=print) -> list[Outc
             found, rel_out = regression.compare(c.unzipdir, c.ref_dir, plot_dir=plot_dir,
                                                 model=c.model, plot_name=plot_name)
             o = Outcome(c, found, float(rel_out), time.perf_counter() - t0)
-            if found and plot_dir is not None:
-                o.plot = Path(plot_dir) / f"{plot_name}_regression.png"
+            figure = Path(plot_dir) / f"{plot_name}_regression.png" if plot_dir else None
+            if found and figure is not None and figure.is_file():   # none if nothing to draw
+                o.plot = figure
         except Exception as exc:  # noqa: BLE001 - fmpy and the FMU raise many kinds
             first = _one_line(exc) or type(exc).__name__
             o = Outcome(c, [], None, time.perf_counter() - t0, error=first)

@@ -220,3 +220,22 @@ def test_find_fmus_is_recursive_and_sorted(tmp_path):
         (tmp_path / rel).write_text("")
     assert [p.relative_to(tmp_path).as_posix() for p in regress.find_fmus(tmp_path)] == \
         ["a.fmu", "a/z.fmu", "b.fmu"]
+
+
+def test_an_output_the_reference_has_but_the_fmu_lacks_is_a_failure(capsys, tmp_path):
+    import numpy.lib.recfunctions as rfn
+    from fmpy.util import read_csv, write_csv
+    refs = tmp_path / "refs"
+    refs.mkdir()
+    for p in regression.REFERENCE_DIR.glob("Body_*"):
+        shutil.copyfile(p, refs / p.name)
+    ref = read_csv(str(refs / "Body_ref.csv"))
+    write_csv(str(refs / "Body_ref.csv"), rfn.append_fields(ref, "jerk", ref["a"], usemask=False))
+    (tmp_path / "fmus").mkdir()
+    shutil.copyfile(FMUS / "Body.fmu", tmp_path / "fmus" / "Body.fmu")
+    report = tmp_path / "r.xml"
+    rc, out, _ = _regress(capsys, tmp_path / "fmus", "--references", refs, "--junit", report)
+    assert rc == 1 and " FAIL Body: jerk is missing from the result" in out
+    failure = _cases(report)["Body"].find("failure")
+    assert failure.get("message") == "jerk is missing from the result or has another length"
+    assert not (tmp_path / "r-plots").exists()      # nothing to draw
