@@ -2,13 +2,13 @@
 # The README's test command: a fresh virtual environment, the project installed from
 # pyproject.toml with its test extras, the Debian tools the platform tests run the
 # cross-compiled FMU binaries with (Wine, qemu-user, the aarch64 C library, llvm-lipo,
-# MinGW gcc), then the whole suite on every core and `python -m mountfmi regress` on
+# MinGW gcc, CMake for the source-code builds), then the whole suite on every core and `python -m mountfmi regress` on
 # fmus/.  Nothing relies on packages that happen to be installed on the machine.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 VENV="${MOUNTFMI_VENV:-.venv-ci}"
 PY="${PYTHON:-python3}"
-APT_PACKAGES="wine wine64 qemu-user libc6-arm64-cross llvm gcc-mingw-w64-x86-64"
+APT_PACKAGES="wine wine64 qemu-user libc6-arm64-cross llvm gcc-mingw-w64-x86-64 cmake"
 
 rm -rf "$VENV"
 "$PY" -m venv "$VENV"
@@ -26,6 +26,7 @@ command -v qemu-aarch64 >/dev/null || missing="$missing qemu-user"
 [ -e /usr/aarch64-linux-gnu/lib/ld-linux-aarch64.so.1 ] || missing="$missing libc6-arm64-cross"
 command -v llvm-lipo-14 >/dev/null || command -v llvm-lipo >/dev/null || missing="$missing llvm"
 command -v x86_64-w64-mingw32-gcc >/dev/null || missing="$missing gcc-mingw-w64-x86-64"
+command -v cmake >/dev/null || missing="$missing cmake"   # sources/ builds (fmpy's builder, CMake)
 if [ -n "$missing" ]; then
   if [ "$(id -u)" -eq 0 ] && command -v apt-get >/dev/null; then
     echo "installing Debian packages:$missing"
