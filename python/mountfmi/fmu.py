@@ -53,7 +53,7 @@ import fmpy
 from fmpy import fmi2, fmi3, model_description
 from fmpy.model_description import ModelDescription
 
-__all__ = ["FMUError", "LoadedFMU", "open_fmu", "Logger", "instantiate", "linearize",
+__all__ = ["FMUError", "FMICallError", "LoadedFMU", "open_fmu", "check_archive", "read_entry", "Logger", "instantiate", "linearize",
            "Linearization", "PLATFORM", "PLATFORM3", "input_derivative_pairs", "FMI3Instance",
            "provides_directional_derivatives", "initialize", "set_parameters", "Limits",
            "remove_extractions", "reclaim_stale_extractions", "check_private_dir",
@@ -65,7 +65,13 @@ _SHLIB = fmpy.sharedLibraryExtension
 
 
 class FMUError(Exception):
-    """An FMU that cannot be used, or an FMI call that failed; the message says which."""
+    """An FMU that cannot be used, or an FMI call that failed; the message says which.
+    The CLI exits 2 (the input) for an FMUError, 1 for its subclass FMICallError."""
+
+
+class FMICallError(FMUError):
+    """An FMI call of a loaded FMU that failed while computing (an error status during
+    initialization or a step): the computation failed, not the FMU file (CLI: exit 1)."""
 
 
 @dataclasses.dataclass
@@ -536,15 +542,23 @@ def _extract_entry(fp, entry: _Entry, dest: Path, fname: str, budget: _Budget) -
     """Write one entry under dest, decompressing it ourselves: the bytes written are
     counted against the entry's declared size and the FMU's budget, the stream must end
     exactly there with the declared CRC, so a lying header gets no further than its lie."""
-    info, target = entry.info, dest.joinpath(*entry.name.split("/"))
-
-    def damaged(why):
-        raise FMUError(f"{fname} is a damaged zip archive: entry {info.orig_filename!r} "
-                       f"{why}")
+    target = dest.joinpath(*entry.name.split("/"))
     if entry.is_dir:
         target.mkdir(parents=True, exist_ok=True)
         return
     target.parent.mkdir(parents=True, exist_ok=True)
+    with open(target, "xb") as out:
+        _inflate_entry(fp, entry, fname, budget, out.write)
+
+
+def _inflate_entry(fp, entry: _Entry, fname: str, budget: _Budget, sink) -> None:
+    """Decompress one (file) entry into `sink(bytes)` with every check of _extract_entry:
+    FMUError naming the FMU and the entry on any damage, encryption or lie."""
+    info = entry.info
+
+    def damaged(why):
+        raise FMUError(f"{fname} is a damaged zip archive: entry {info.orig_filename!r} "
+                       f"{why}")
     fp.seek(info.header_offset)
     head = fp.read(zipfile.sizeFileHeader)
     if len(head) != zipfile.sizeFileHeader or head[:4] != zipfile.stringFileHeader:
@@ -564,44 +578,43 @@ def _extract_entry(fp, entry: _Entry, dest: Path, fname: str, budget: _Budget) -
     inflate = zlib.decompressobj(-15) if info.compress_type == zipfile.ZIP_DEFLATED else None
     if inflate is None and info.compress_size != info.file_size:
         damaged("is stored with a compressed size different from its size")
-    with open(target, "xb") as out:
-        def emit(data):
-            nonlocal written, crc
+    def emit(data):
+        nonlocal written, crc
+        if not data:
+            return
+        written += len(data)
+        budget.left -= len(data)
+        if written > info.file_size:
+            raise FMUError(f"{fname}: archive entry {info.orig_filename!r} inflates to "
+                           f"more than the {_size(info.file_size)} its header declares; "
+                           "refusing to extract this FMU")
+        if budget.left < 0:
+            raise FMUError(f"{fname} inflates to more than the limit of "
+                           f"{_size(budget.limit)} (MOUNTFMI_FMU_MAX_BYTES); refusing "
+                           "to extract it")
+        crc = zlib.crc32(data, crc)
+        sink(data)
+    while left_in > 0:
+        chunk = fp.read(min(left_in, _CHUNK))
+        if not chunk:
+            damaged("is cut short (the file is truncated)")
+        left_in -= len(chunk)
+        if inflate is None:
+            emit(chunk)
+            continue
+        while chunk:
+            try:
+                emit(inflate.decompress(chunk, _CHUNK))
+            except zlib.error as exc:
+                damaged(f"does not inflate ({exc})")
+            chunk = inflate.unconsumed_tail
+        while not inflate.eof:   # drain what the last input left in zlib
+            data = inflate.decompress(b"", _CHUNK)
             if not data:
-                return
-            written += len(data)
-            budget.left -= len(data)
-            if written > info.file_size:
-                raise FMUError(f"{fname}: archive entry {info.orig_filename!r} inflates to "
-                               f"more than the {_size(info.file_size)} its header declares; "
-                               "refusing to extract this FMU")
-            if budget.left < 0:
-                raise FMUError(f"{fname} inflates to more than the limit of "
-                               f"{_size(budget.limit)} (MOUNTFMI_FMU_MAX_BYTES); refusing "
-                               "to extract it")
-            crc = zlib.crc32(data, crc)
-            out.write(data)
-        while left_in > 0:
-            chunk = fp.read(min(left_in, _CHUNK))
-            if not chunk:
-                damaged("is cut short (the file is truncated)")
-            left_in -= len(chunk)
-            if inflate is None:
-                emit(chunk)
-                continue
-            while chunk:
-                try:
-                    emit(inflate.decompress(chunk, _CHUNK))
-                except zlib.error as exc:
-                    damaged(f"does not inflate ({exc})")
-                chunk = inflate.unconsumed_tail
-            while not inflate.eof:   # drain what the last input left in zlib
-                data = inflate.decompress(b"", _CHUNK)
-                if not data:
-                    break
-                emit(data)
-        if inflate is not None and not inflate.eof:
-            damaged("ends before its deflate stream does")
+                break
+            emit(data)
+    if inflate is not None and not inflate.eof:
+        damaged("ends before its deflate stream does")
     if written != info.file_size:
         damaged(f"holds {written} bytes, not the {info.file_size} its header declares")
     if crc != info.CRC:
@@ -649,6 +662,63 @@ def input_derivative_pairs(md_xml: bytes, md: ModelDescription) -> dict[str, str
     return pairs
 
 
+def _open_checked(fp, path: Path, limits: Limits) -> dict:
+    """The checked entries of the FMU open as `fp` (FMUError naming it on any refusal)."""
+    fname = path.name
+    try:
+        _precheck_central_directory(fp, fname, limits)
+        fp.seek(0)
+        z = zipfile.ZipFile(fp)
+    except FMUError:
+        raise
+    except zipfile.BadZipFile as exc:
+        if not zipfile.is_zipfile(path):
+            raise FMUError(f"{fname} is not an FMU (not a zip archive, or a "
+                           "truncated one)") from None
+        raise FMUError(f"{fname} is a damaged zip archive: {exc}") from None
+    except Exception as exc:  # noqa: BLE001 - zipfile raises many kinds on damage
+        raise FMUError(f"{fname} is a damaged zip archive: "
+                       f"{type(exc).__name__}: {exc}") from None
+    return _checked_entries(z, fname, limits)
+
+
+def _open_file(path: Path):
+    try:
+        return open(path, "rb")
+    except OSError as exc:
+        raise FMUError(f"{path.name}: cannot read it: {exc.strerror or exc}") from None
+
+
+def check_archive(path: str | os.PathLike) -> None:
+    """Make every archive check of `open_fmu` (limits, names, compression, encryption,
+    sizes, CRCs: each entry inflated and discarded) without extracting anything:
+    FMUError naming the FMU.  For a verb that must refuse a damaged FMU before work."""
+    path = Path(path)
+    limits = Limits.current()
+    with _open_file(path) as fp:
+        entries = _open_checked(fp, path, limits)
+        budget = _Budget(limits.max_bytes)
+        for e in entries.values():
+            if not e.is_dir:
+                _inflate_entry(fp, e, path.name, budget, lambda data: None)
+
+
+def read_entry(path: str | os.PathLike, name: str = "modelDescription.xml") -> bytes:
+    """One entry of an FMU (default its modelDescription.xml) read through the checks of
+    `open_fmu`, so a damaged, encrypted or oversized archive is an FMUError naming it
+    rather than zipfile's RuntimeError or NotImplementedError."""
+    path = Path(path)
+    limits = Limits.current()
+    with _open_file(path) as fp:
+        entries = _open_checked(fp, path, limits)
+        e = entries.get(name)
+        if e is None or e.is_dir:
+            raise FMUError(f"{path.name} has no {name}")
+        parts = []
+        _inflate_entry(fp, e, path.name, _Budget(limits.max_bytes), parts.append)
+    return b"".join(parts)
+
+
 def open_fmu(path: str | os.PathLike, need: str = "cs") -> LoadedFMU:
     """Check and extract an FMU (cached by path, size and mtime).
 
@@ -687,21 +757,7 @@ def _open_uncached(path: Path, need: str, limits: Limits) -> LoadedFMU:
     dest = None
     try:
         with fp:
-            try:
-                _precheck_central_directory(fp, fname, limits)
-                fp.seek(0)
-                z = zipfile.ZipFile(fp)
-            except FMUError:
-                raise
-            except zipfile.BadZipFile as exc:
-                if not zipfile.is_zipfile(path):
-                    raise FMUError(f"{fname} is not an FMU (not a zip archive, or a "
-                                   "truncated one)") from None
-                raise FMUError(f"{fname} is a damaged zip archive: {exc}") from None
-            except Exception as exc:  # noqa: BLE001 - zipfile raises many kinds on damage
-                raise FMUError(f"{fname} is a damaged zip archive: "
-                               f"{type(exc).__name__}: {exc}") from None
-            entries = _checked_entries(z, fname, limits)
+            entries = _open_checked(fp, path, limits)
             budget = _Budget(limits.max_bytes)
             dest = Path(tempfile.mkdtemp(prefix=_safe_stem(path) + "-", dir=_extraction_root()))
             # the modelDescription first: validated before anything else is written

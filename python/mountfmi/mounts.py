@@ -42,7 +42,6 @@ import math
 import os
 import threading
 import xml.etree.ElementTree as ET
-import zipfile
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Mapping, Optional
@@ -123,10 +122,12 @@ def _float(text):
 def _read_parameters(path: Path) -> tuple:
     """The top-level Real parameters (causality "parameter") of an FMI 2 or 3 FMU, in
     modelDescription order."""
+    from . import fmu   # its bounded reader: a damaged or encrypted archive is named
     try:
-        with zipfile.ZipFile(path) as z:
-            root = ET.fromstring(z.read("modelDescription.xml"))
-    except (OSError, KeyError, zipfile.BadZipFile, ET.ParseError) as exc:
+        root = ET.fromstring(fmu.read_entry(path))
+    except fmu.FMUError as exc:
+        raise CatalogueError(f"cannot read the modelDescription of {path}: {exc}") from None
+    except ET.ParseError as exc:
         raise CatalogueError(f"cannot read the modelDescription of {path}: {exc}") from None
     out = []
     mv = root.find("ModelVariables")

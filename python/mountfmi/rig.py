@@ -436,7 +436,7 @@ class _RigDriver:
         return ab, ap
 
     def _fail(self, what, t):
-        raise self._fmu.FMUError(f"{self.path.name}: {what} failed at t={t:g}: "
+        raise self._fmu.FMICallError(f"{self.path.name}: {what} failed at t={t:g}: "
                                  f"{self.inst.mountfmi_logger.last()}")
 
     def close(self):
@@ -610,8 +610,12 @@ def plot_figure8(results: Sequence[RigTestResult], path, band=BAND) -> None:
     axc.set_xlim(band)
     axc.grid(True, alpha=0.3)
     fig.tight_layout()
-    fig.savefig(path, dpi=130)
-    plt.close(fig)
+    from .atomic import atomic_path
+    try:
+        with atomic_path(path) as tmp:
+            fig.savefig(tmp, dpi=130, format=Path(path).suffix.lstrip(".") or "png")
+    finally:
+        plt.close(fig)
 
 
 def write_result_csv(result: RigTestResult, path) -> None:
@@ -712,7 +716,9 @@ def _cmd_rig(args) -> int:
         raise UsageError(f"rig: {', '.join(m + '.fmu' for m in missing)} not in {fmu_dir}; "
                          f"build with `python -m mountfmi build {' '.join(missing)} --out DIR` "
                          "and pass --fmu-dir DIR")
-    out = Path(args.out) if args.out else Path("results") / f"rig-{time.strftime('%Y%m%d-%H%M%S')}"
+    from .cli import check_out_dir
+    out = check_out_dir(args.out if args.out else
+                        Path("results") / f"rig-{time.strftime('%Y%m%d-%H%M%S')}", "rig")
     out.mkdir(parents=True, exist_ok=True)
     results, summary = [], []
     for c in args.config:
@@ -732,7 +738,8 @@ def _cmd_rig(args) -> int:
               f"max |H1/T(a+jw) - 1| {s['max_rel_error_vs_windowed_model']:.2e}")
     if not args.no_plot:
         plot_figure8(results, out / "figure8.png")
-    with open(out / "summary.json", "w") as fh:
+    from .atomic import atomic_path
+    with atomic_path(out / "summary.json") as tmp, open(tmp, "w") as fh:
         json.dump({"params": params, "test": asdict(test), "results": summary}, fh, indent=2)
     print(f"written to {out}")
     return 0

@@ -155,7 +155,7 @@ class _DirectMonolithic:
             pass
 
     def _fail(self, what, t):
-        raise self._fmu.FMUError(f"{self.path.name}: {what} failed at t={t:g}: "
+        raise self._fmu.FMICallError(f"{self.path.name}: {what} failed at t={t:g}: "
                                  f"{self.inst.mountfmi_logger.last()}")
 
 
