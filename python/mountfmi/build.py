@@ -90,6 +90,7 @@ def _cmd_build(args) -> int:
         from .export import omc
         return omc.build_with_omc(library, out, args.models)
     if args.check:
+        _check_archives(out, args.models, versions)
         try:
             problems = package.check_fresh(out, library, models=args.models or None)
         except package.BuildError as exc:
@@ -111,6 +112,9 @@ def _cmd_build(args) -> int:
             what = "-" if d is None else (f"{d.mount}/{d.role}" if d.mount else d.role)
             print(f"{n.rsplit('.', 1)[-1]:28s} {what:28s} {n}")
         return 0
+
+    from .cli import check_out_dir
+    check_out_dir(out, "build")
 
     def report(res):
         ident = res.identifier if res.fmi_version == 2 else f"{res.identifier} (FMI 3)"
@@ -141,6 +145,28 @@ def _cmd_build(args) -> int:
                   "`python -m mountfmi references --overwrite --curves`", file=sys.stderr)
             return 1
     return 0
+
+
+def _check_archives(out, models, versions) -> None:
+    """A damaged FMU in --out (truncated, bit-flipped, refused by mountfmi.fmu's checks)
+    is bad input, not a stale build: one line naming it, exit 2 (fmu.FMUError)."""
+    from pathlib import Path
+
+    from . import fmu
+    from .export import package
+    for v in versions:
+        folder = Path(out) / package.FMI3_SUBDIR if v == 3 else Path(out)
+        paths = ([folder / f"{m.rsplit('.', 1)[-1]}.fmu" for m in models] if models
+                 else sorted(folder.glob("*.fmu")))
+        for p in paths:
+            if p.is_file():
+                try:
+                    fmu.check_archive(p)
+                except fmu.FMUError as exc:
+                    raise fmu.FMUError(f"{p}: {exc}; rebuild it: python -m mountfmi build "
+                                       f"{p.stem}{' --fmi 3' if v == 3 else ''}"
+                                       + (f" --out {out}" if not _same(out, package.DEFAULT_OUT) else "")
+                                       ) from None
 
 
 def _same(a, b) -> bool:

@@ -175,6 +175,8 @@ def _cmd(args) -> int:
     if 3 in versions and not (fmu_dir / "fmi3").is_dir():
         raise UsageError(f"export-crosscheck: --fmi 3 needs {fmu_dir / 'fmi3'} (build it with "
                          "`python -m mountfmi build --fmi 3`)")
+    from .cli import check_out_dir
+    check_out_dir(args.dir, "export-crosscheck", "DIR")
     res = export_crosscheck(args.dir, fmu_dir, ref_dir, versions, args.models or None)
     for k, why in res.skipped.items():
         print(f"skipped {k}: {why}", file=sys.stderr)

@@ -639,8 +639,9 @@ def _cmd_design(args) -> int:
             raise UsageError(f"design: --source fmu needs {', '.join(m + '.fmu' for m in missing)} "
                              f"in {d}; build them with python -m mountfmi build "
                              f"{' '.join(missing)} --out DIR and pass --fmu-dir DIR")
-    out = Path(args.out) if args.out else _new_out_dir()
-    if out.exists() and (not out.is_dir() or any(out.iterdir())):
+    from .cli import check_out_dir
+    out = check_out_dir(args.out if args.out else _new_out_dir(), "design")
+    if out.exists() and any(out.iterdir()):
         raise UsageError(f"design: --out {out} exists and is not an empty folder")
     study = run_study(rc, speed, C, Kd, source=args.source, fmu_dir=fmu_dir, **num)
     f = findings(study)

@@ -544,7 +544,8 @@ def write_fit_csv(result: FitResult, path) -> None:
             "initial_phase_deg": meas.unwrapped_phase_deg(result.initial_response)}
     if result.coherence is not None:
         cols["coherence"] = result.coherence
-    with open(path, "w") as fh:
+    from .atomic import atomic_path
+    with atomic_path(path) as tmp, open(tmp, "w") as fh:
         fh.write(f"# model: {result.model}\n# s_real: {result.s_real!r}\n")
         fh.write(",".join(cols) + "\n")
         for row in np.column_stack(list(cols.values())):
@@ -574,8 +575,12 @@ def plot_fit(result: FitResult, path, title: Optional[str] = None) -> None:
     a2.set_xlabel("Frequency [Hz]")
     a2.grid(True, alpha=0.3)
     fig.tight_layout()
-    fig.savefig(path, dpi=130)
-    plt.close(fig)
+    from .atomic import atomic_path
+    try:
+        with atomic_path(path) as tmp:
+            fig.savefig(tmp, dpi=130, format=Path(path).suffix.lstrip(".") or "png")
+    finally:
+        plt.close(fig)
 
 
 # ------------------------------------------------------------------ command line
@@ -678,14 +683,17 @@ def _cmd_fit(args) -> int:
         frf = meas.read(path, **kw)
         if args.covariance not in COVARIANCES:
             raise ValueError(f"--covariance must be one of {', '.join(COVARIANCES)}")
+        from .cli import check_out_dir
+        out = check_out_dir(args.out if args.out else
+                            Path("results") / f"fit-{time.strftime('%Y%m%d-%H%M%S')}", "fit")
         res = fit(frf, args.mount, names, fixed, init, tuple(args.band), args.weighting,
                   args.s_real, fmu_model, covariance=args.covariance)
     except (ValueError, meas.MissingDependency, TypeError) as exc:
         raise UsageError(f"fit: {exc}") from None
-    out = Path(args.out) if args.out else Path("results") / f"fit-{time.strftime('%Y%m%d-%H%M%S')}"
     out.mkdir(parents=True, exist_ok=True)
     print(res.table())
-    with open(out / "fit.json", "w") as fh:
+    from .atomic import atomic_path
+    with atomic_path(out / "fit.json") as tmp, open(tmp, "w") as fh:
         json.dump({"measured": str(path), **res.to_dict()}, fh, indent=2)
     write_fit_csv(res, out / "fit.csv")
     if not args.no_plot:

@@ -181,6 +181,8 @@ def _cmd(args) -> int:
 
     if not Path(args.fmu_dir).is_dir():
         raise UsageError(f"references: --fmu-dir {args.fmu_dir} is not a folder")
+    from .cli import check_out_dir
+    check_out_dir(args.out, "references")
     try:
         written = write_references(Path(args.fmu_dir), Path(args.out), args.overwrite,
                                    args.models or None)

@@ -88,8 +88,12 @@ _FILE_MODE = 0o666 & ~_UMASK  # what open() would give; mkstemp's files are 0600
 
 def atomic_write_bytes(path, data: bytes) -> Path:
     """Write `data` to `path` through a temporary file in the same folder + os.replace."""
+    from .atomic import oserror_about
     path = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix="." + path.name + ".", suffix=".tmp", dir=path.parent)
+    try:
+        fd, tmp = tempfile.mkstemp(prefix="." + path.name + ".", suffix=".tmp", dir=path.parent)
+    except OSError as exc:
+        raise oserror_about(exc, path) from None
     try:
         os.chmod(tmp, _FILE_MODE)
         with os.fdopen(fd, "wb") as fh:
@@ -97,11 +101,13 @@ def atomic_write_bytes(path, data: bytes) -> Path:
             fh.flush()
             os.fsync(fh.fileno())
         os.replace(tmp, path)
-    except BaseException:
+    except BaseException as exc:
         try:
             os.unlink(tmp)
         except FileNotFoundError:
             pass
+        if isinstance(exc, OSError):   # the user's path, not the temporary file
+            raise oserror_about(exc, path) from None
         raise
     _fsync_dir(path.parent)
     return path

@@ -90,7 +90,7 @@ from . import parameters
 from . import report
 
 __all__ = ["DEFAULT_METHOD", "DEFAULT_ASSEMBLY", "DEFAULT_FREQ", "Task", "SweepSpec",
-           "SweepResult", "SweepError", "SweepBusyError", "SweepOutputError", "article_study", "run_sweep", "prepare", "execute",
+           "SweepResult", "SweepError", "SweepBusyError", "SweepOutputError", "SweepClusterError", "article_study", "run_sweep", "prepare", "execute",
            "run_task", "required_fmus", "default_fmu_dir", "code_sha256",
            "parse_values", "parse_assignment", "register_cli", "STOP_AFTER_ENV"]
 
@@ -108,6 +108,9 @@ DEFAULT_FREQ = "0.1:100:200:log"
 STOP_AFTER_ENV = "MOUNTFMI_SWEEP_STOP_AFTER"
 STOP_EXIT_CODE = 75
 HOLD_ENV = "MOUNTFMI_SWEEP_HOLD"
+#: Seconds a Dask sweep waits while its scheduler has no worker before it gives up
+#: (SweepClusterError); default 60.
+NO_WORKER_TIMEOUT_ENV = "MOUNTFMI_DASK_NO_WORKER_TIMEOUT"
 
 MANIFEST = "sweep.json"
 JOURNAL = "journal"
@@ -131,6 +134,12 @@ class SweepBusyError(SweepError):
 class SweepOutputError(SweepError):
     """The output folder cannot be written: full disk, read-only, not a folder (CLI: one
     line, exit 2).  Nothing is left half-written; journaled curves are kept."""
+
+
+class SweepClusterError(SweepError):
+    """The Dask cluster went away mid-sweep: the scheduler connection was lost, or no
+    worker was left for NO_WORKER_TIMEOUT_ENV seconds (CLI: one line, exit 2: the
+    environment, not the computation).  Journaled curves are kept for --resume."""
 
 
 # ------------------------------------------------------------------------- experiment
@@ -676,9 +685,14 @@ def prepare(spec_or_tasks, out_dir=None, jobs: Optional[int] = None, executor="l
         for n in required_fmus(t.mount, t.assembly, task_fmi(t), fdir):
             if n not in names:
                 names.append(n)
+    from . import fmu as _fmu
     for n in names:
         if not (fdir / n).is_file():
             raise ValueError(f"FMU {fdir / n} is missing (needed by the sweep)")
+        try:    # a damaged FMU is the input's fault: refused here, not in every task
+            _fmu.check_archive(fdir / n)
+        except _fmu.FMUError as exc:
+            raise ValueError(f"{fdir / n}: {exc}") from None
     fmu_sha = {n: _sha256_file(fdir / n) for n in names}
     code_sha = code_sha256()
     warnings = []
@@ -718,6 +732,14 @@ def prepare(spec_or_tasks, out_dir=None, jobs: Optional[int] = None, executor="l
         else:
             client = executor  # a distributed.Client
         ex_name = "dask"
+        try:
+            client.wait_for_workers(1, timeout=5)
+        except Exception:  # noqa: BLE001 - TimeoutError, or a scheduler already gone
+            if own:
+                with contextlib.suppress(Exception):
+                    client.close()
+            raise ValueError(f"the Dask scheduler {scheduler or 'of the client'} has no "
+                             "worker; start some (dask worker ADDRESS)") from None
         try:
             jobs = max(1, len(client.scheduler_info().get("workers", {})))
         except Exception:  # noqa: BLE001 - only for the report
@@ -906,6 +928,10 @@ def _iter_results(plan: _Plan, todo: Sequence[Task]):
 
 
 def _iter_dask(plan: _Plan, todo: Sequence[Task]):
+    """Yield (task, entry or exception) as the Dask tasks complete; SweepClusterError
+    when the cluster goes away (the scheduler connection lost, or no worker left for
+    NO_WORKER_TIMEOUT_ENV seconds), rather than waiting forever or distributed's
+    FutureCancelledError."""
     import distributed
     client = plan.client
     _ensure_package_on_workers(client)
@@ -917,15 +943,81 @@ def _iter_dask(plan: _Plan, todo: Sequence[Task]):
         f = client.submit(_dask_task, t.to_dict(), digest, bundle, pure=False,
                           key=f"mountfmi-sweep-{t.key}-{token}")
         futs[f] = t
+    pending, watch = set(futs), _ClusterWatch(client)
     try:
-        for fut in distributed.as_completed(list(futs)):
-            t = futs[fut]
-            if fut.status == "error":
-                yield t, fut.exception()
-            else:
-                yield t, fut.result()
+        while pending:
+            try:
+                done, pending = distributed.wait(list(pending), timeout=1.0,
+                                                 return_when="FIRST_COMPLETED")
+            except TimeoutError:
+                watch.check()
+                continue
+            except Exception as exc:  # noqa: BLE001 - FuturesCancelledError and kin
+                raise watch.lost(exc) from None
+            for fut in done:
+                if fut.status == "cancelled":
+                    raise watch.lost(None)
+                yield futs[fut], watch.outcome(fut)
     finally:
-        client.cancel(list(futs))
+        with contextlib.suppress(Exception):
+            client.cancel(list(futs))
+
+
+class _ClusterWatch:
+    """Whether the Dask cluster of a running sweep is still there."""
+
+    def __init__(self, client):
+        self.client, self.no_worker_since = client, None
+        try:
+            self.timeout = float(os.environ.get(NO_WORKER_TIMEOUT_ENV) or 60.0)
+        except ValueError:
+            self.timeout = 60.0
+
+    def where(self) -> str:
+        try:
+            return str(self.client.scheduler.address)
+        except Exception:  # noqa: BLE001
+            return "the Dask scheduler"
+
+    def lost(self, exc) -> SweepClusterError:
+        reasons = sorted({str(getattr(e, "reason", "")) for g in getattr(exc, "error_groups", ())
+                          for e in g.errors} | {str(getattr(exc, "reason", ""))} - {""})
+        why = (f" (tasks cancelled: {', '.join(reasons)})" if reasons else
+               "" if exc is None else f" ({type(exc).__name__})")
+        return SweepClusterError(f"the Dask cluster of the scheduler {self.where()} went "
+                                 f"away mid-sweep{why}")
+
+    def outcome(self, fut):
+        """The task's result or exception; its data may be on a worker that is gone
+        (then it is recomputed, and fetching waits for a worker)."""
+        while True:
+            try:
+                return (fut.exception(timeout=1.0) if fut.status == "error"
+                        else fut.result(timeout=1.0))
+            except TimeoutError:
+                self.check()
+            except Exception as exc:  # noqa: BLE001 - cancelled, connection closed
+                if fut.status == "error":
+                    return exc
+                raise self.lost(exc) from None
+
+    def check(self) -> None:
+        if self.client.status not in ("running", "newly-created"):
+            raise self.lost(None)
+        try:
+            n = len(self.client.nthreads())
+        except Exception as exc:  # noqa: BLE001 - the scheduler is unreachable
+            raise self.lost(exc) from None
+        if n:
+            self.no_worker_since = None
+            return
+        now = time.monotonic()
+        if self.no_worker_since is None:
+            self.no_worker_since = now
+        elif now - self.no_worker_since > self.timeout:
+            raise SweepClusterError(f"the Dask scheduler {self.where()} has had no worker "
+                                    f"for {self.timeout:g} s (all workers lost); start "
+                                    f"workers ({NO_WORKER_TIMEOUT_ENV} sets the wait)")
 
 
 def _catalogue_files(plan: _Plan, todo: Sequence[Task]) -> list[str]:
@@ -1057,6 +1149,11 @@ def execute(plan: _Plan) -> SweepResult:
                         if done else "")
                 raise SweepOutputError(f"cannot write {exc.what}: "
                                        f"{exc.exc.strerror or exc.exc}{kept}") from None
+            except SweepClusterError as exc:
+                done = len(_journaled(plan))
+                raise SweepClusterError(f"{exc}; {done} of {len(plan.tasks)} curves are "
+                                        f"journaled in {plan.out_dir}, rerun with --resume "
+                                        "once the cluster is back") from None
     finally:
         if plan.own_client and plan.client is not None:
             plan.client.close()
@@ -1320,26 +1417,36 @@ def spec_from_args(args) -> SweepSpec:
                      {"fmi": 3} if fmi == 3 else {}, args.fmu_dir)
 
 
+def _quiet_distributed() -> None:
+    """distributed logs a lost scheduler as a multi-line traceback of its own; the sweep
+    says it in one line (SweepClusterError).  MOUNTFMI_DEBUG=1 keeps the logs."""
+    import logging
+    if os.environ.get("MOUNTFMI_DEBUG") != "1":
+        for name in ("distributed", "distributed.client", "distributed.batched",
+                     "distributed.comm", "distributed.core", "tornado"):
+            logging.getLogger(name).setLevel(logging.CRITICAL)
+
+
 def _cmd_sweep(args) -> int:
     from .cli import UsageError
     if args.executor not in ("local", "dask"):
         raise UsageError(f"sweep: unknown executor {args.executor!r}; expected local or dask")
     if args.scheduler and args.executor != "dask":
         raise UsageError("sweep: --scheduler needs --executor dask")
+    if args.out:
+        from .cli import check_out_dir
+        check_out_dir(args.out, "sweep")
     try:
         spec = spec_from_args(args)
         plan = prepare(spec, args.out, args.jobs, args.executor, args.resume, args.fmt,
                        not args.no_plots, args.fmu_dir, args.scheduler, args.progress)
     except ValueError as exc:
         raise UsageError(f"sweep: {exc}") from None
-    try:
-        res = execute(plan)
-    except (SweepBusyError, SweepOutputError) as exc:   # the folder, not the computation
-        print(f"sweep: {str(exc).splitlines()[0]}", file=sys.stderr)
-        return 2
-    except SweepError as exc:
-        print(f"sweep failed: {exc}", file=sys.stderr)
-        return 1
+    if args.executor == "dask":
+        _quiet_distributed()
+    # SweepBusyError, SweepOutputError, SweepClusterError: exit 2 (the folder or the
+    # cluster); another SweepError: exit 1 -- mapped by mountfmi.cli
+    res = execute(plan)
     print(res.summary_line)
     for text in (res.summary or {}).get("no_closed_form", []):
         print(f"{text}: its closed_form_* cells are empty")

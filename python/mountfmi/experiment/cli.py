@@ -1,7 +1,8 @@
 """The `run` verb: one experiment from the command line, CSV (and a Bode figure) out.
 
-Usage errors (a bad mount, option, grid or file name) exit 2 with one line; a failure of
-the FMUs or the co-simulation exits 1.
+Usage errors (a bad mount, option, grid or file name, an output path that cannot be
+written, a damaged FMU) exit 2 with one line; a failure of the co-simulation or of an FMI
+call while simulating exits 1 (the convention of mountfmi.cli, which maps the errors).
 """
 from __future__ import annotations
 
@@ -81,13 +82,13 @@ def _cmd_run(args) -> int:
         params = validate_params(args.mount, parse_set(args.set), fmu_folder(fmu_dir, fmi))
     except ValueError as exc:
         raise UsageError(f"run: {exc}") from None
-    out = Path(args.out)
-    if not out.parent.is_dir():
-        raise UsageError(f"run: --out {out}: folder {out.parent} does not exist")
+    from ..cli import check_out_file
+    out = check_out_file(args.out, "run")
     if args.plot is not None:
         pp = Path(args.plot)
         if pp.suffix.lower() not in (".png", ".pdf", ".svg"):
             raise UsageError(f"run: --plot {pp}: use a .png, .pdf or .svg file name")
+        check_out_file(pp, "run", "--plot")
     options = {}
     if fmi == 3 and not fmu_folder(fmu_dir, 3).is_dir():
         raise UsageError(f"run: --fmi 3: {fmu_folder(fmu_dir, 3)} (the FMI 3 FMUs) is not a folder")
@@ -97,25 +98,19 @@ def _cmd_run(args) -> int:
         if not args.tolerance > 0:
             raise UsageError("run: --tolerance must be > 0")
         options["tolerance"] = args.tolerance
+    # a damaged FMU (fmu.FMUError: exit 2) or a failed simulation (CosimError,
+    # fmu.FMICallError: exit 1) goes to mountfmi.cli, the same for every assembly
     try:
         res = transmissibility(args.mount, freqs, params, method=args.method,
                                assembly=args.assembly, fmu_dir=fmu_dir, **options)
     except ValueError as exc:
         raise UsageError(f"run: {exc}") from None
-    except Exception as exc:   # an FMU or co-simulation failure: not a usage error
-        print(f"run failed: {str(exc).splitlines()[0] if str(exc) else type(exc).__name__}",
-              file=sys.stderr)
-        return 1
-    try:
-        res.write_csv(out)
-        if args.plot:
-            from ..plots import bode_figure
-            bode_figure([res], args.plot, f"{args.mount} mount, {args.method} on "
-                                          f"{args.assembly} ({_param_text(params)})")
-    except OSError as exc:
-        print(f"run failed: cannot write {exc.filename or out}: {exc.strerror or exc}",
-              file=sys.stderr)
-        return 1
+    # the writers are atomic and name the user's path (an OSError: exit 2)
+    res.write_csv(out)
+    if args.plot:
+        from ..plots import bode_figure
+        bode_figure([res], args.plot, f"{args.mount} mount, {args.method} on "
+                                      f"{args.assembly} ({_param_text(params)})")
     print(f"{args.mount} {args.method} {args.assembly}: {res.frequency_hz.size} points "
           f"{res.frequency_hz[0]:g}-{res.frequency_hz[-1]:g} Hz in "
           f"{res.info['seconds']:.2f} s -> {out}")
