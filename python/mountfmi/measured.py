@@ -11,7 +11,7 @@ CSV (`read_csv`, `write_csv`)
         frequency  frequency_hz | frequency | freq | f | hz
         magnitude  magnitude | mag | abs | amplitude  (linear)   or  magnitude_db | db
         phase      phase_deg | phase | angle (degrees)           or  phase_rad
-        coherence  coherence | coh | gamma2                      (optional)
+        coherence  coherence | coh | gamma2     (optional; an empty column = none)
     or real | re and imag | im instead of magnitude and phase. Without a header line the
     columns are frequency, magnitude, phase in degrees[, coherence]. Other columns are
     ignored (e.g. the model columns of `python -m mountfmi rig`).
@@ -179,6 +179,8 @@ def read_csv(path, s_real: Optional[float] = None) -> FRF:
                              f"(header {first})")
         i_c = _find(header, _COH)
         coh = data[:, i_c] if i_c is not None else None
+        if coh is not None and np.all(np.isnan(coh)):
+            coh = None   # an empty column (`run --method linearize`): no coherence
     coh = _check_frf(f, H, coh, path.name)
     if s_real is None:
         try:
