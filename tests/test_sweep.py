@@ -347,8 +347,8 @@ def test_unwritable_output_folder_exits_2_with_one_line(where, tmp_path, capsys)
                    "--method", "linearize", "--jobs", "1", "--no-plots", "--out", out])
     err = capsys.readouterr().err
     assert rc == 2
-    assert err.count("\n") == 1 and err.startswith("sweep: cannot create the output folder")
-    assert out in err
+    assert err.count("\n") == 1 and err.startswith(f"sweep: --out {out}: ")   # checked first
+    assert "Traceback" not in err
 
 
 def test_parquet_without_engine_is_a_usage_error(tmp_path, monkeypatch, capsys):
