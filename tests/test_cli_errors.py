@@ -139,6 +139,42 @@ def test_run_that_cannot_write_names_the_users_path_not_a_temporary_file(tmp_pat
     assert list(tmp_path.iterdir()) == []
 
 
+@pytest.fixture
+def full_disk(tmp_path):
+    """A 1 MiB tmpfs at tmp_path/disk, filled up, unmounted afterwards (needs root)."""
+    d = tmp_path / "disk"
+    d.mkdir()
+    if not hasattr(os, "geteuid") or os.geteuid() != 0:
+        pytest.skip("mounting a small tmpfs needs root; this test runs as an ordinary user")
+    r = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=1m", "tmpfs", str(d)],
+                       capture_output=True, text=True, timeout=30)
+    if r.returncode != 0:
+        pytest.skip(f"this machine does not allow mounting a tmpfs: {r.stderr.strip()}")
+    try:
+        with open(d / "fill", "wb") as fh, pytest.raises(OSError):
+            while True:
+                fh.write(b"\0" * 65536)
+                fh.flush()
+        yield d
+    finally:
+        subprocess.run(["umount", "-l", str(d)], capture_output=True, timeout=30)
+
+
+@pytest.mark.parametrize("verb", ["run", "run --plot", "rig", "fit", "design"])
+def test_full_disk_is_one_line_exit_2_naming_the_file(verb, full_disk, rig_csv, tmp_path):
+    d = full_disk
+    argv = {"run": ["run", "--mount", "series", "--method", "linearize", *FREQ,
+                    "--out", d / "r.csv"],
+            "run --plot": ["run", "--mount", "series", "--method", "linearize", *FREQ,
+                           "--out", tmp_path / "r.csv", "--plot", d / "r.png"],
+            "rig": _out_dir_verbs(d / "o", rig_csv)["rig"],
+            "fit": _out_dir_verbs(d / "o", rig_csv)["fit"],
+            "design": _out_dir_verbs(d / "o", rig_csv)["design"]}[verb]
+    line = one_line(cli(*argv, cwd=tmp_path), 2, d, "No space left on device")
+    assert ".tmp" not in line
+    assert [p.name for p in d.rglob("*") if p.is_file()] == ["fill"]   # nothing half-written
+
+
 # ------------------------------------------------------------------ damaged FMUs
 
 def _patch_headers(raw: bytes, fn) -> bytes:
