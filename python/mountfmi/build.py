@@ -19,6 +19,11 @@ def _usage():
     return UsageError
 
 
+def _failed():
+    from .cli import ComputationError
+    return ComputationError
+
+
 def register_cli(sub):
     p = sub.add_parser("build", help="regenerate the FMUs (FMI 2 and 3) and the catalogue from the Modelica library",
                        description="Regenerate the FMUs in fmus/ (FMI 2) and fmus/fmi3/ (FMI 3) from "
@@ -105,8 +110,7 @@ def _cmd_build(args) -> int:
         try:
             cat = package.read_catalogue(tree)
         except package.BuildError as exc:
-            print(f"build failed: {exc}", file=sys.stderr)
-            return 1
+            raise _failed()(str(exc)) from None
         for n in package.list_models(tree):
             d = cat.get(n)
             what = "-" if d is None else (f"{d.mount}/{d.role}" if d.mount else d.role)
@@ -128,8 +132,7 @@ def _cmd_build(args) -> int:
     except package.BuildError as exc:
         if "unknown model" in str(exc):
             raise _usage()(f"build: {exc}") from None
-        print(f"build failed: {exc}", file=sys.stderr)
-        return 1
+        raise _failed()(str(exc)) from None
     where = f"{out}" if versions == (2,) else (f"{out / package.FMI3_SUBDIR}" if versions == (3,)
                                                else f"{out} (FMI 3 in {out / package.FMI3_SUBDIR})")
     print(f"{len(results)} FMUs written to {where}")
@@ -140,10 +143,10 @@ def _cmd_build(args) -> int:
         try:
             regression.write_build_references(out, built)
         except Exception as exc:   # the FMUs are written; say what is missing, fail
-            print(f"build: the regression references were not written: "
-                  f"{str(exc).splitlines()[0] if str(exc) else type(exc).__name__}; run "
-                  "`python -m mountfmi references --overwrite --curves`", file=sys.stderr)
-            return 1
+            raise _failed()(
+                f"the regression references were not written: "
+                f"{str(exc).splitlines()[0] if str(exc) else type(exc).__name__}; run "
+                "`python -m mountfmi references --overwrite --curves`") from None
     return 0
 
 
