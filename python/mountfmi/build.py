@@ -19,6 +19,11 @@ def _usage():
     return UsageError
 
 
+def _failed():
+    from .cli import ComputationError
+    return ComputationError
+
+
 def register_cli(sub):
     p = sub.add_parser("build", help="regenerate the FMUs (FMI 2 and 3) and the catalogue from the Modelica library",
                        description="Regenerate the FMUs in fmus/ (FMI 2) and fmus/fmi3/ (FMI 3) from "
@@ -90,6 +95,7 @@ def _cmd_build(args) -> int:
         from .export import omc
         return omc.build_with_omc(library, out, args.models)
     if args.check:
+        _check_archives(out, args.models, versions)
         try:
             problems = package.check_fresh(out, library, models=args.models or None)
         except package.BuildError as exc:
@@ -104,13 +110,15 @@ def _cmd_build(args) -> int:
         try:
             cat = package.read_catalogue(tree)
         except package.BuildError as exc:
-            print(f"build failed: {exc}", file=sys.stderr)
-            return 1
+            raise _failed()(str(exc)) from None
         for n in package.list_models(tree):
             d = cat.get(n)
             what = "-" if d is None else (f"{d.mount}/{d.role}" if d.mount else d.role)
             print(f"{n.rsplit('.', 1)[-1]:28s} {what:28s} {n}")
         return 0
+
+    from .cli import check_out_dir
+    check_out_dir(out, "build")
 
     def report(res):
         ident = res.identifier if res.fmi_version == 2 else f"{res.identifier} (FMI 3)"
@@ -124,8 +132,7 @@ def _cmd_build(args) -> int:
     except package.BuildError as exc:
         if "unknown model" in str(exc):
             raise _usage()(f"build: {exc}") from None
-        print(f"build failed: {exc}", file=sys.stderr)
-        return 1
+        raise _failed()(str(exc)) from None
     where = f"{out}" if versions == (2,) else (f"{out / package.FMI3_SUBDIR}" if versions == (3,)
                                                else f"{out} (FMI 3 in {out / package.FMI3_SUBDIR})")
     print(f"{len(results)} FMUs written to {where}")
@@ -136,11 +143,33 @@ def _cmd_build(args) -> int:
         try:
             regression.write_build_references(out, built)
         except Exception as exc:   # the FMUs are written; say what is missing, fail
-            print(f"build: the regression references were not written: "
-                  f"{str(exc).splitlines()[0] if str(exc) else type(exc).__name__}; run "
-                  "`python -m mountfmi references --overwrite --curves`", file=sys.stderr)
-            return 1
+            raise _failed()(
+                f"the regression references were not written: "
+                f"{str(exc).splitlines()[0] if str(exc) else type(exc).__name__}; run "
+                "`python -m mountfmi references --overwrite --curves`") from None
     return 0
+
+
+def _check_archives(out, models, versions) -> None:
+    """A damaged FMU in --out (truncated, bit-flipped, refused by mountfmi.fmu's checks)
+    is bad input, not a stale build: one line naming it, exit 2 (fmu.FMUError)."""
+    from pathlib import Path
+
+    from . import fmu
+    from .export import package
+    for v in versions:
+        folder = Path(out) / package.FMI3_SUBDIR if v == 3 else Path(out)
+        paths = ([folder / f"{m.rsplit('.', 1)[-1]}.fmu" for m in models] if models
+                 else sorted(folder.glob("*.fmu")))
+        for p in paths:
+            if p.is_file():
+                try:
+                    fmu.check_archive(p)
+                except fmu.FMUError as exc:
+                    raise fmu.FMUError(f"{p}: {exc}; rebuild it: python -m mountfmi build "
+                                       f"{p.stem}{' --fmi 3' if v == 3 else ''}"
+                                       + (f" --out {out}" if not _same(out, package.DEFAULT_OUT) else "")
+                                       ) from None
 
 
 def _same(a, b) -> bool:
