@@ -460,8 +460,11 @@ def _precheck_central_directory(fp, fname: str, limits: Limits) -> None:
                            "(MOUNTFMI_FMU_MAX_ENTRIES); refusing to open it")
 
 
-def _checked_entries(z: zipfile.ZipFile, fname: str, limits: Limits) -> dict[str, _Entry]:
-    """Every entry, normalised and checked; refusals name the FMU and the entry."""
+def _checked_entries(z: zipfile.ZipFile, fname: str, limits: Limits,
+                     model_description: bool = True) -> dict[str, _Entry]:
+    """Every entry, normalised and checked; refusals name the FMU and the entry.  The
+    same rules serve SSP files (cosim.ssp, `model_description=False`: no
+    modelDescription.xml required), which reword the FMUError as theirs."""
     infos = z.infolist()
     if len(infos) > limits.max_entries:
         raise FMUError(f"{fname} has {len(infos)} entries, more than the limit of "
@@ -518,6 +521,8 @@ def _checked_entries(z: zipfile.ZipFile, fname: str, limits: Limits) -> dict[str
                 raise FMUError(f"{fname}: archive entry {first[parent]!r} is a file and also "
                                f"the folder of {first[n]!r}; refusing to extract this FMU")
             parent = parent.rpartition("/")[0]
+    if not model_description:
+        return entries
     md = entries.get("modelDescription.xml")
     if md is None or md.is_dir:
         raise FMUError(f"{fname} has no modelDescription.xml")

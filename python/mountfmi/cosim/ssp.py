@@ -35,7 +35,6 @@ import dataclasses
 import json
 import os
 import shutil
-import stat
 import zipfile
 from pathlib import Path
 from typing import Mapping
@@ -323,61 +322,17 @@ class _SSPArchive:
         except fmu.FMUError as exc:
             text = (str(exc).replace("is not an FMU", "is not an SSP file")
                     .replace("this FMU", "this SSP file").replace("extract it", "read it")
-                    .replace("(FMUs cannot be)", "(SSP files cannot be)"))
+                    .replace("(FMUs cannot be)", "(SSP files cannot be)")
+                    .replace("FMUs may use only", "SSP files may use only"))
             raise SSPError(text) from None
 
     def _checked_entries(self) -> dict:
+        """fmu's entry rules and limits (names normalised, no links, devices, encryption
+        or other compression methods, no duplicates, bounded sizes)."""
         from .. import fmu
-        fname, limits = self.fname, self.limits
-        infos = self.z.infolist()
-        if len(infos) > limits.max_entries:
-            raise SSPError(f"{fname} has {len(infos)} entries, more than the limit of "
-                           f"{limits.max_entries} (MOUNTFMI_FMU_MAX_ENTRIES); refusing to "
-                           "open it")
-        entries, first, total = {}, {}, 0
-        for info in infos:
-            raw = info.orig_filename
-
-            def refuse(reason, raw=raw):
-                raise SSPError(f"{fname}: archive entry {raw!r} {reason}; refusing to read "
-                               "this SSP file")
-            try:
-                norm = fmu.normalise_entry_name(raw, limits.max_name)
-            except fmu._Refused as why:
-                refuse(str(why))
-            kind = (info.external_attr >> 16) & 0o170000
-            if kind == stat.S_IFLNK:
-                refuse("is a symbolic link")
-            if kind in (stat.S_IFIFO, stat.S_IFCHR, stat.S_IFBLK, stat.S_IFSOCK):
-                refuse("is a device, pipe or socket, not a file")
-            if info.flag_bits & 0x1 or info.flag_bits & 0x40 or info.compress_type == 99:
-                refuse("is encrypted (SSP files cannot be)")
-            if info.compress_type not in fmu.COMPRESSION_METHODS:
-                m = info.compress_type
-                refuse(f"uses compression method {m} ({fmu._METHOD_NAMES.get(m, 'unknown')}); "
-                       "only stored (0) and deflate (8) are read")
-            is_dir = raw.replace("\\", "/").endswith("/")
-            if norm is None:
-                if info.file_size:
-                    refuse("is the archive's root folder but has content")
-                continue
-            if is_dir and info.file_size:
-                refuse("is a folder but has content")
-            if norm in first:
-                raise SSPError(f"{fname}: archive entries {first[norm]!r} and {raw!r} are the "
-                               f"same file {norm!r} once normalised; refusing to read this "
-                               "SSP file")
-            first[norm] = raw
-            if info.file_size > limits.max_bytes:
-                refuse(f"is {fmu._size(info.file_size)} uncompressed, more than the limit "
-                       f"of {fmu._size(limits.max_bytes)} (MOUNTFMI_FMU_MAX_BYTES)")
-            total += info.file_size
-            entries[norm] = fmu._Entry(info, norm, is_dir)
-        if total > limits.max_bytes:
-            raise SSPError(f"{fname} is {fmu._size(total)} uncompressed, more than the limit "
-                           f"of {fmu._size(limits.max_bytes)} (MOUNTFMI_FMU_MAX_BYTES); "
-                           "refusing to read it")
-        return entries
+        with self._refusals():
+            return fmu._checked_entries(self.z, self.fname, self.limits,
+                                        model_description=False)
 
     def entry(self, name: str, what: str):
         """The checked entry `name` (normalised like the archive's names); SSPError when
