@@ -12,7 +12,9 @@ From a modelDescription's min/max to a Limit: the value must be <= max, and >= m
 except that a declared min of 0 (a spring, a damper, a mass: the FMUs say min=0) is
 excluded, value > 0: an element of zero stiffness or damping is a different mount (zero
 Cd of type I is the series mount) and is studied as that one. A parameter without a
-declared min may take any finite value.
+declared min may take any finite value. Every value must be a normal float: a subnormal
+one (|v| < 2.2e-308, e.g. K = 5e-324) underflows to zero in the products of the model
+and gave an all-zero curve with a NaN error.
 """
 from __future__ import annotations
 
@@ -93,6 +95,8 @@ MESSAGES: Mapping[str, str] = MappingProxyType({
     "number": "parameter {name!r} must be a real number, got {value!r}",
     "finite": "parameter {name!r} must be finite, got {value!r}",
     "range": "parameter {name!r} must be {bound}, got {value!r}",
+    "subnormal": "parameter {name!r} must be 0 or of magnitude >= 2.2e-308 (a normal "
+                 "float: smaller ones underflow in the model), got {value!r}",
     "missing": "the {model} mount needs {name}",
 })
 
@@ -158,5 +162,7 @@ def check(model: str, params: Optional[Mapping] = None, *,
             raise error(msg["finite"].format(name=name, value=value, bound=lim.bound))
         if not lim.admits(v):
             raise error(msg["range"].format(name=name, value=value, bound=lim.bound))
+        if np.any((v != 0) & (np.abs(v) < np.finfo(float).tiny)):
+            raise error(msg["subnormal"].format(name=name, value=value, bound=lim.bound))
         out[name] = (float(v) if v.ndim == 0 else v) if arrays else v
     return out

@@ -125,6 +125,8 @@ def _cmd_run(args) -> int:
               f"{res.max_phase_error_deg:.4f} deg")
     elif res.info.get("no_closed_form"):
         print(f"{res.info['no_closed_form']} (the CSV's closed_form_* columns are empty)")
+    for n in res.info.get("notes", []):
+        print(f"note: {n}", file=sys.stderr)
     for w in res.info.get("warnings", []):
         print(f"warning: {w}", file=sys.stderr)
     return 0

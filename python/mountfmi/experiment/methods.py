@@ -28,6 +28,23 @@ lines moved: at most max_offset, 0.5 % by default, 1 % through the master; pass
 interpolate between them instead, 1/period apart). chirp, impulse and random estimate
 on an FFT grid and interpolate (complex, linear) to the requested frequencies; info says
 so.
+
+How each method judges its own result (VALIDITY; `judge` turns the measures into the
+per-frequency `validity` -- an estimate of |T / T_true - 1| from the data alone -- and a
+warning where it exceeds the method's stated TOLERANCE): stepped-sine compares the fits
+over the last two windows of fit_periods periods (settling) and the standard error of
+the fit from its residual; multisine the last two periods (periodicity) and the level of
+the non-excited bins beside each line (a transient or leakage shows there, a periodic
+steady state does not); chirp H1 against H2 and burst against burst (a response that has
+not died out in the quiet tail carries into the next burst), and refuses to run
+(Unsuitable) when the response at the end of the tail is still a sizeable part of its
+peak (a decay time longer than the tail: the method cannot work for that mount); impulse
+the change of T when the record is cut to 3/4, extrapolated by the decay ratio of the
+last two quarters to the part the record misses; random the Welch resolution bias by
+Richardson (H1 again at half the segment length: the bias grows as df^2, so the
+difference is 3 times the bias at df) and the random error sqrt((1-g^2)/(2 n_d g^2)) of
+the coherence g^2 over n_d segments; linearize the agreement of the monolithic and
+the stitched linearisations.
 """
 from __future__ import annotations
 
@@ -39,6 +56,88 @@ import numpy as np
 from .. import estimate as est
 from .. import excitation as ex
 from .. import mounts
+
+#: Stated tolerance of each method: the largest |T / T_true - 1| a result carries without
+#: a warning (default options; measured on the article's curves: stepped sine and
+#: multisine 2.4e-5, chirp 1.2e-3, impulse 5e-6, linearize 1e-14 on the direct engine;
+#: random 1.3e-2 at the resonance of the parallel mount at C = 400: warned).
+#: The master's coupling error is ~1e-3: `tolerance_of` raises the floor to 1e-2 there.
+TOLERANCE = {"linearize": 1e-6, "stepped-sine": 1e-3, "multisine": 1e-3, "chirp": 1e-2,
+             "impulse": 1e-2, "random": 1e-2}
+
+#: What each measure of `judge` is (its code in the CSV's warning column).
+VALIDITY = {
+    "settling": "change of T between the fits over the last two windows of fit_periods",
+    "fit": "standard error of the least-squares sine fits from their residual",
+    "not-settled": "the settling check did not pass within max_time (measure: the "
+                   "settling change)",
+    "periodicity": "change of T between the last two periods",
+    "leakage": "non-excited bins beside the line relative to the line (transient, leakage)",
+    "h1h2": "disagreement of the H1 and H2 estimates, |H2 / H1 - 1|",
+    "bursts": "change of T between the last two bursts (response carried over)",
+    "truncation": "change of T when the record is cut to 3/4, extrapolated to the "
+                  "response the record misses",
+    "resolution": "Welch resolution bias, (H1(df) - H1(2 df)) / 3 (Richardson)",
+    "random": "random error from the coherence, sqrt((1 - g^2) / (2 n_d g^2))",
+    "agreement": "monolithic against stitched linearisation",
+    "interpolation": "linear interpolation from the FFT grid against a cubic spline",
+    "non-finite": "T is not a finite number",
+}
+
+
+class Unsuitable(ValueError):
+    """The method cannot measure this mount (e.g. a chirp whose tail is shorter than the
+    response's decay time): use another method. A ValueError: a choice to change, exit 2."""
+
+
+#: A warning is raised where the validity exceeds tolerance / MARGIN: the measures track
+#: the true error to within about this factor (measured: tests/test_validity_property.py).
+MARGIN = 2.0
+
+
+def tolerance_of(method, engine="direct"):
+    """The stated tolerance of `method` on `engine` (TOLERANCE, 1e-2 floor on the master)."""
+    tol = TOLERANCE[method]
+    return tol if engine == "direct" else max(tol, 1e-2)
+
+
+def _rel(a, b):
+    """|a - b| / |b|, elementwise, inf where b is 0 and a is not."""
+    a, b = np.asarray(a, complex), np.asarray(b, complex)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        r = np.abs(a - b) / np.abs(b)
+    return np.where(np.abs(a - b) == 0, 0.0, r)
+
+
+def judge(method, f, H, parts, tol, info):
+    """(validity, warning codes) of a result from its measures `parts` {code: array per
+    frequency, NaN where not known}: validity is the largest measure (NaN where none is
+    known, inf where T is not finite); a frequency whose validity exceeds tol / MARGIN gets the
+    code of its largest measure, and info["warnings"] one sentence naming the largest
+    validity, where and the measure. info["validity"] records the measures and tol."""
+    H = np.asarray(H, complex)
+    parts = dict(parts)
+    parts["non-finite"] = np.where(np.isfinite(H), np.nan, np.inf)
+    names = list(parts)
+    P = np.vstack([np.broadcast_to(np.asarray(parts[n], float), H.shape) for n in names])
+    P = np.where(np.isnan(P), -np.inf, P)
+    best = np.argmax(P, axis=0)
+    val = P[best, np.arange(H.size)]
+    val = np.where(val == -np.inf, np.nan, val)
+    codes = [names[b] if v > tol / MARGIN else "" for b, v in zip(best, val)]
+    flagged = [i for i, c in enumerate(codes) if c]
+    info["validity"] = {"tolerance": tol, "measures": {n: VALIDITY[n] for n in names},
+                        "max": float(np.nanmax(val)) if np.any(np.isfinite(val) | np.isinf(val))
+                        else None,
+                        "flagged": len(flagged)}
+    if flagged:
+        i = max(flagged, key=lambda k: val[k])
+        size = f"{val[i]:.2g}" if np.isfinite(val[i]) else "unbounded"
+        info.setdefault("warnings", []).append(
+            f"{method}: estimated error {size} (tolerance {tol:g}) at "
+            f"{len(flagged)} of {H.size} frequencies (largest at {f[i]:g} Hz, "
+            f"{codes[i]}: {VALIDITY[codes[i]]})")
+    return val, codes
 
 
 def _bands(freqs, ratio):
@@ -74,6 +173,21 @@ def _interp_complex(f_from, H, f_to):
     return np.interp(f_to, f_from, H.real) + 1j * np.interp(f_to, f_from, H.imag)
 
 
+def _interp_error(f_from, H, f_to):
+    """Error of `_interp_complex` at f_to relative to |H|: its difference from a cubic
+    spline through the same bins (the linear error, h^2 |H''| / 8, dominates it)."""
+    from scipy.interpolate import CubicSpline
+    f_from, H = np.asarray(f_from, float), np.asarray(H, complex)
+    f_to = np.asarray(f_to, float)
+    i0 = max(int(np.searchsorted(f_from, f_to.min())) - 3, 0)
+    i1 = min(int(np.searchsorted(f_from, f_to.max())) + 3, f_from.size)
+    ok = np.isfinite(H[i0:i1])
+    if ok.sum() < 4:
+        return np.full(f_to.shape, np.nan)
+    spl = CubicSpline(f_from[i0:i1][ok], H[i0:i1][ok])
+    return _rel(_interp_complex(f_from, H, f_to), spl(f_to))
+
+
 def _detrended_phasor(t, y, f, degree):
     """Complex amplitude of the f component by least squares with a polynomial trend
     of `degree` (a slow start-up transient of the mount's own modes is a smooth trend
@@ -81,13 +195,25 @@ def _detrended_phasor(t, y, f, degree):
     x = (t - t.mean()) / max(np.ptp(t), 1e-300) * 2.0
     w = 2 * np.pi * f
     cols = [np.cos(w * t), -np.sin(w * t)] + [x ** d for d in range(degree + 1)]
-    coef, *_ = np.linalg.lstsq(np.column_stack(cols), y, rcond=None)
-    return complex(coef[0], coef[1])
+    A = np.column_stack(cols)
+    coef, *_ = np.linalg.lstsq(A, y, rcond=None)
+    return complex(coef[0], coef[1]), float(np.sqrt(np.mean((y - A @ coef) ** 2)))
+
+
+def _sine_ratio(t, u, y, f, degree):
+    """(T, standard error of T relative to |T|) from the detrended fits of u and y: a
+    phasor fitted to N samples with residual rms r has a standard error r sqrt(2 / N)."""
+    py, ry = _detrended_phasor(t, y, f, degree)
+    pu, ru = _detrended_phasor(t, u, f, degree)
+    k = math.sqrt(2.0 / t.size)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        se = k * (ry / abs(py) + ru / abs(pu)) if py != 0 and pu != 0 else np.inf
+    return (py / pu if pu != 0 else complex(np.nan, np.nan)), se
 
 
 def _method_stepped_sine(eng, freqs, o, info):
     out = np.empty(freqs.size, complex)
-    settle = []
+    settle, change, fit_se = [], np.full(freqs.size, np.nan), np.empty(freqs.size)
     fade_ok = not (eng.engine == "master" and eng.assembly == "stitched")
     for i, f in enumerate(freqs):
         h_cap = o["h_max"] if eng.engine != "master" else 1.0 / _fs(eng, o, f)
@@ -120,9 +246,14 @@ def _method_stepped_sine(eng, freqs, o, info):
             if t[-1] >= o["max_time"]:
                 break
             sess.advance(max(4 * n_pp, int(math.ceil(1.0 / h))))
-        t, u, y = sess.arrays(last=o["fit_periods"] * n_pp + 1)
-        out[i] = (_detrended_phasor(t, y, f, o["trend_degree"])
-                  / _detrended_phasor(t, u, f, o["trend_degree"]))
+        nfit = o["fit_periods"] * n_pp
+        t, u, y = sess.arrays(last=2 * nfit + 1)
+        out[i], fit_se[i] = _sine_ratio(t[-nfit - 1:], u[-nfit - 1:], y[-nfit - 1:], f,
+                                        o["trend_degree"])
+        if t.size == 2 * nfit + 1:   # the window before: how much T still moves
+            prev, _ = _sine_ratio(t[:nfit + 1], u[:nfit + 1], y[:nfit + 1], f,
+                                  o["trend_degree"])
+            change[i] = _rel(prev, out[i])
         settle.append((float(f), float(t[-1]), settled))
     unsettled = [f for f, _, ok in settle if not ok]
     info["run_length_s"] = [s for _, s, _ in settle]
@@ -135,6 +266,11 @@ def _method_stepped_sine(eng, freqs, o, info):
         info.setdefault("warnings", []).append(
             f"not settled within max_time={o['max_time']} s at {len(unsettled)} "
             f"frequencies (first {unsettled[0]:g} Hz)")
+    # where the check did not pass, the settling change still estimates the error; it is
+    # coded not-settled (first: a tie goes to it)
+    ok = np.array([ok for _, _, ok in settle])
+    info["validity_parts"] = {"not-settled": np.where(ok, np.nan, change),
+                              "settling": change, "fit": fit_se}
     return freqs, out, None
 
 
@@ -165,6 +301,7 @@ def _method_multisine(eng, freqs, o, info):
     bands = _multisine_design(freqs, o, lambda f_top: _fs(eng, o, f_top))
     f_out = np.empty(freqs.size)
     H_out = np.empty(freqs.size, complex)
+    per, side = np.empty(freqs.size), np.empty(freqs.size)
     binfo = []
     for b in bands:
         P, n_pp, h, ks = b["period"], b["n_pp"], b["h"], b["harmonics"]
@@ -190,21 +327,32 @@ def _method_multisine(eng, freqs, o, info):
             n_periods += 1
         t, u, y = sess.arrays(last=2 * n_pp)
         frf = est.multisine_frf(t, u, y, P, ks, transient_periods=0)
+        line_val = np.maximum(_rel(Hp[0], Hp[1]), _side_bins(y[-n_pp:], ks))
         if o["at"] == "requested":
             fr = freqs[b["idx"]]
             mag = np.interp(fr, frf.frequency_hz, np.log(np.abs(frf.response)))
             ph = np.interp(fr, frf.frequency_hz, np.unwrap(np.angle(frf.response)))
             f_out[b["idx"]] = fr
             H_out[b["idx"]] = np.exp(mag + 1j * ph)
+            per[b["idx"]] = np.interp(fr, frf.frequency_hz, _rel(Hp[0], Hp[1]))
+            side[b["idx"]] = np.interp(fr, frf.frequency_hz, line_val)
         else:
             f_out[b["idx"]] = frf.frequency_hz
             H_out[b["idx"]] = frf.response
+            per[b["idx"]] = _rel(Hp[0], Hp[1])
+            side[b["idx"]] = _side_bins(y[-n_pp:], ks)
         binfo.append({"f_lo": b["f_lo"], "f_hi": b["f_hi"], "period_s": P, "step_s": h,
                       "lines": int(len(ks)), "fade_s": t_fade, "periods": n_periods,
                       "converged": converged, "last_change": change})
     info["bands"] = binfo
     info["requested_hz"] = freqs.tolist()
     info["max_frequency_offset"] = float(np.max(np.abs(f_out / freqs - 1.0)))
+    info["validity_parts"] = {"periodicity": per, "leakage": side}
+    if o["at"] != "requested" and info["max_frequency_offset"] > 0:
+        info.setdefault("notes", []).append(
+            "multisine: frequencies moved to the nearest harmonic of each band's period, "
+            f"largest offset {100 * info['max_frequency_offset']:.3g} % (frequency_hz "
+            "holds the excited lines; at='requested' keeps the requested frequencies)")
     if not all(b["converged"] for b in binfo):
         info.setdefault("warnings", []).append(
             "multisine: period-to-period change above conv_tol in some band "
@@ -215,6 +363,24 @@ def _method_multisine(eng, freqs, o, info):
         return freqs, H_out, None
     info["frequencies"] = "excited multisine lines (nearest harmonic to each requested frequency)"
     return f_out, H_out, None
+
+
+def _side_bins(y, ks):
+    """|Y| of the nearest non-excited bins on either side of each line (within 3 bins)
+    relative to |Y| at the line, from one period of the output y: a periodic steady state
+    leaves them empty, a transient or leakage spreads over them as over the line."""
+    Y = np.abs(np.fft.rfft(y))
+    excited = np.zeros(Y.size, bool)
+    excited[ks] = True
+    out = np.full(len(ks), np.nan)
+    for j, k in enumerate(ks):
+        near = [k + d for d in (-3, -2, -1, 1, 2, 3)
+                if 1 <= k + d < Y.size and not excited[k + d]]
+        if near and Y[k] > 0:
+            out[j] = float(np.max(Y[near]) / Y[k])
+        elif near:
+            out[j] = np.inf
+    return out
 
 
 def _fs(eng, o, f_top):
@@ -244,6 +410,7 @@ def _method_chirp(eng, freqs, o, info):
     H_out = np.empty(freqs.size, complex)
     coh_out = np.empty(freqs.size)
     H2_out = np.empty(freqs.size, complex)
+    bursts, interp = np.full(freqs.size, np.nan), np.empty(freqs.size)
     binfo = []
     for b in _welch_bands(freqs, o, 4.0):
         f0, f1 = b["f_lo"] / 1.5, b["f_hi"] * 1.5
@@ -269,15 +436,38 @@ def _method_chirp(eng, freqs, o, info):
                                detrend=False)
         fsel = b["idx"]
         H_out[fsel] = _interp_complex(H1.frequency_hz, H1.response, freqs[fsel])
+        interp[fsel] = _interp_error(H1.frequency_hz, H1.response, freqs[fsel])
         H2_out[fsel] = _interp_complex(H2.frequency_hz, H2.response, freqs[fsel])
         coh_out[fsel] = np.interp(freqs[fsel], H1.frequency_hz, H1.coherence)
+        # the response left at the end of the quiet tail, relative to its peak: what
+        # carries into the next burst (a decay time longer than the tail)
+        yb = y[-n_seg:]
+        n_end = max(1, int(round(0.05 * n_seg)))
+        left = float(np.max(np.abs(yb[-n_end:])) / max(np.max(np.abs(yb)), 1e-300))
+        if nb >= 2:   # burst against burst on the FFT grid of one burst
+            Ub = np.fft.rfft(u[-2 * n_seg:].reshape(2, n_seg), axis=1)
+            Yb = np.fft.rfft(y[-2 * n_seg:].reshape(2, n_seg), axis=1)
+            fb = np.fft.rfftfreq(n_seg, h)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                Hb = Yb / Ub
+            ok = np.all(np.isfinite(Hb), axis=0)
+            bursts[fsel] = np.abs(_interp_complex(fb[ok], Hb[1, ok] - Hb[0, ok], freqs[fsel])
+                                  ) / np.abs(H_out[fsel])
         binfo.append({"f_lo": b["f_lo"], "f_hi": b["f_hi"], "sweep_hz": [f0, f1],
-                      "burst_s": burst, "sweep_s": sweep, "step_s": h, "bursts": nb})
+                      "burst_s": burst, "sweep_s": sweep, "step_s": h, "bursts": nb,
+                      "tail_s": tail, "left_at_tail_end": left})
+        if left > o["chirp_left_max"]:
+            raise Unsuitable(
+                f"chirp cannot measure this mount: the response is still {100 * left:.3g} % of its peak at the end of "
+                f"the {tail:.3g} s quiet tail of the {f0:.3g}-{f1:.3g} Hz burst (its decay "
+                f"time is longer than the tail); use stepped-sine or multisine")
     info["bands"] = binfo
     info["estimator"] = ("H1 = Puy/Puu over burst-long segments (one faded log sweep and "
                          "a quiet tail each, boxcar), linearly interpolated to the "
                          "requested frequencies")
     info["h2_h1_max_deviation"] = float(np.max(np.abs(H2_out / H_out - 1.0)))
+    info["validity_parts"] = {"h1h2": _rel(H2_out, H_out), "bursts": bursts,
+                              "interpolation": interp}
     return freqs, H_out, coh_out
 
 
@@ -304,12 +494,24 @@ def _method_impulse(eng, freqs, o, info):
     yp = np.zeros(n_pad); yp[:t.size] = y
     frf = est.impulse_frf(tp, up, yp, window=o["window"], fmax=1.2 * f_max)
     H = _interp_complex(frf.frequency_hz, frf.response, freqs)
+    # truncation: T again from the record cut to 3/4; the response the record misses is
+    # that change times r / (1 - r), r the decay ratio of the last two quarters
+    q = t.size // 4
+    yc = yp.copy(); yc[3 * q:t.size] = 0.0
+    cut = est.impulse_frf(tp, up, yc, window=o["window"], fmax=1.2 * f_max)
+    Hc = _interp_complex(cut.frequency_hz, cut.response, freqs)
+    r = float(np.sqrt(np.mean(y[3 * q:] ** 2)) / max(np.sqrt(np.mean(y[2 * q:3 * q] ** 2)),
+                                                      1e-300))
+    trunc = _rel(Hc, H) * (r / (1.0 - r) if r < 1.0 else np.inf)
     tail = float(np.max(np.abs(y[-max(1, int(1.0 / h)):])) / max(np.max(np.abs(y)), 1e-300))
     info.update({"contact_time_s": tau, "step_s": h, "record_s": float(t[-1]),
                  "zero_padded_to": n_pad, "window": o["window"], "s_real": frf.s_real,
                  "tail_level": tail,
                  "estimator": "Y/U of the zero-padded record (impulse_frf), bins "
                               f"{1 / (n_pad * h):.3g} Hz apart, linearly interpolated"})
+    info["decay_ratio_last_quarters"] = r
+    info["validity_parts"] = {"truncation": trunc, "interpolation": _interp_error(
+        frf.frequency_hz, frf.response, freqs)}
     if tail > 1e-6:
         info.setdefault("warnings", []).append(
             f"impulse: response not decayed by the end of the record (last second at "
@@ -320,6 +522,7 @@ def _method_impulse(eng, freqs, o, info):
 def _method_random(eng, freqs, o, info):
     H_out = np.empty(freqs.size, complex)
     coh_out = np.empty(freqs.size)
+    res_bias, rand_err, interp = (np.empty(freqs.size) for _ in range(3))
     binfo = []
     for b in _welch_bands(freqs, o, 4.0):
         fmin, fmax = b["f_lo"] / 1.2, b["f_hi"] * 1.2
@@ -344,14 +547,24 @@ def _method_random(eng, freqs, o, info):
         with np.errstate(invalid="ignore", divide="ignore"):   # empty bins off the band
             H1, _ = est.h1_h2(u, y, 1.0 / h, nperseg=n_seg, noverlap=n_seg // 2,
                               window="hann")
+            Hh, _ = est.h1_h2(u, y, 1.0 / h, nperseg=n_seg // 2, noverlap=n_seg // 4,
+                              window="hann")
         sel = b["idx"]
         H_out[sel] = _interp_complex(H1.frequency_hz, H1.response, freqs[sel])
+        interp[sel] = _interp_error(H1.frequency_hz, H1.response, freqs[sel])
         coh_out[sel] = np.interp(freqs[sel], H1.frequency_hz, H1.coherence)
+        # Richardson: the resolution bias grows as df^2, so H1(df) - H1(2 df) = -3 bias
+        res_bias[sel] = _rel(_interp_complex(Hh.frequency_hz, Hh.response, freqs[sel]),
+                             H_out[sel]) / 3.0
+        g2 = np.clip(coh_out[sel], 1e-300, 1.0)
+        rand_err[sel] = np.sqrt((1.0 - g2) / (2.0 * segs * g2))
         binfo.append({"f_lo": b["f_lo"], "f_hi": b["f_hi"], "df_hz": b["df"], "step_s": h,
                       "segments": segs, "signal": o["signal"]})
     info["bands"] = binfo
     info["estimator"] = ("Welch H1 (Hann, 50 % overlap, segment = one period of the "
                          "random-phase line spectrum), linearly interpolated")
+    info["validity_parts"] = {"resolution": res_bias, "random": rand_err,
+                              "interpolation": interp}
     return freqs, H_out, coh_out
 
 

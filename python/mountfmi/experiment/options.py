@@ -44,21 +44,30 @@ DEFAULTS = {
     # chirp / random (Welch) / impulse
     "bursts": 2, "segments": 4, "record": 30.0, "window": "force", "signal": "blr",
     "road_class": "A", "seed": 0, "decade_bands": 10.0,
+    "chirp_left_max": 0.1,       # chirp: largest response left at the end of a burst's
+                                 # quiet tail (relative to its peak) before the method
+                                 # refuses (methods.Unsuitable): beyond, the carry-over
+                                 # into the next burst dominates the estimate
     # FMI 3 direct driver: FMU steps (inputs held at their means) per communication step
     "substeps": None,            # None: 3
 }
 
 
 #: numeric options and what they must be: "pos" a finite number > 0, "nonneg" >= 0,
-#: "int1" an integer >= 1, "int0" an integer >= 0, ">1" a finite number > 1
+#: "int1" an integer >= 1, "int0" an integer >= 0, ">1" a finite number > 1, "rtol" a
+#: relative tolerance in (0, MAX_RTOL] (a larger one is no error control: tolerance 10
+#: gave 17 % error, 1e300 the body at 2.4e9 m, both "OK")
 OPTION_KINDS = {
-    "tolerance": "pos", "amplitude": "pos", "spp": "int1", "h_limit": "pos", "h_max": "pos",
+    "tolerance": "rtol", "amplitude": "pos", "spp": "int1", "h_limit": "pos", "h_max": "pos",
     "fade_periods": "nonneg", "fade_max": "nonneg", "check_periods": "int1",
     "settle_tol": "pos", "fit_periods": "int1", "max_time": "pos", "trend_degree": "int0",
     "settle_guess": "nonneg", "band_ratio": ">1", "max_periods": "int1", "conv_tol": "pos",
     "max_offset": "pos", "bursts": "int1", "segments": "int1", "record": "pos",
-    "decade_bands": ">1", "seed": "int0",
+    "decade_bands": ">1", "seed": "int0", "chirp_left_max": "pos",
 }
+
+
+MAX_RTOL = 0.1
 
 
 def check_options(o: dict) -> None:
@@ -74,8 +83,8 @@ def check_options(o: dict) -> None:
         if kind.startswith("int") and float(v) != int(v):
             raise ValueError(f"option {key} must be an integer, not {v!r}")
         low_ok = {"pos": v > 0, "nonneg": v >= 0, "int1": v >= 1, "int0": v >= 0,
-                  ">1": v > 1}[kind]
+                  ">1": v > 1, "rtol": 0 < v <= MAX_RTOL}[kind]
         if not low_ok:
             need = {"pos": "> 0", "nonneg": ">= 0", "int1": ">= 1", "int0": ">= 0",
-                    ">1": "> 1"}[kind]
+                    ">1": "> 1", "rtol": f"> 0 and <= {MAX_RTOL:g}"}[kind]
             raise ValueError(f"option {key} must be {need}, not {v!r}")

@@ -12,7 +12,11 @@ from ..atomic import atomic_path
 from .. import closedform as cf
 
 CSV_COLUMNS = ("frequency_hz", "magnitude", "phase_deg", "coherence",
-               "closed_form_magnitude", "closed_form_phase_deg")
+               "closed_form_magnitude", "closed_form_phase_deg", "validity", "warning")
+#: validity: the method's own estimate of |T / T_true - 1| at that frequency, from the data
+#: alone (methods.VALIDITY says from what; empty where the method has none); warning: a
+#: short code where validity exceeds the method's stated tolerance (methods.TOLERANCE),
+#: empty otherwise.
 
 
 def _phase_deg(T):
@@ -28,7 +32,10 @@ class TransmissibilityResult:
     derived from the mount's equations (info["closed_form_source"] says which FMU's);
     None for a mount whose equations are not linear (info["no_closed_form"] says so, and
     the CSV's closed_form_* cells are empty). info: method details, timings ("seconds"),
-    settling, warnings.
+    settling, warnings (info["warnings"]: sentences, one a problem).
+    validity: per frequency, the method's estimate of its own relative error (NaN where
+    it has none); warning: per frequency, "" or the code of the measure above the stated
+    tolerance (see methods.judge).
     """
     mount: str
     params: dict
@@ -39,6 +46,13 @@ class TransmissibilityResult:
     coherence: Optional[np.ndarray] = None
     closed_form: Optional[np.ndarray] = None
     info: dict = field(default_factory=dict)
+    validity: Optional[np.ndarray] = None
+    warning: Optional[list] = None
+
+    @property
+    def warnings(self) -> list:
+        """The sentences of info["warnings"] (empty: nothing found wrong)."""
+        return list(self.info.get("warnings", []))
 
     @property
     def magnitude(self) -> np.ndarray:
@@ -86,6 +100,7 @@ class TransmissibilityResult:
         mag, ph = self.magnitude, self.phase_deg
         cm, cp = self.closed_form_magnitude, self.closed_form_phase_deg
         coh = self.coherence
+        val, warn = self.validity, self.warning
         out = []
         for i, f in enumerate(self.frequency_hz):
             out.append({
@@ -95,6 +110,9 @@ class TransmissibilityResult:
                 "coherence": None if coh is None else float(coh[i]),
                 "closed_form_magnitude": None if cm is None else float(cm[i]),
                 "closed_form_phase_deg": None if cp is None else float(cp[i]),
+                "validity": (None if val is None or not np.isfinite(val[i])
+                             else float(val[i])),
+                "warning": "" if warn is None else warn[i],
             })
         return out
 
@@ -106,5 +124,6 @@ class TransmissibilityResult:
             with open(tmp, "w", newline="") as fh:
                 fh.write(",".join(CSV_COLUMNS) + "\n")
                 for row in self.rows():
-                    fh.write(",".join("" if row[c] is None else repr(row[c])
+                    fh.write(",".join("" if row[c] is None else
+                                      row[c] if isinstance(row[c], str) else repr(row[c])
                                       for c in CSV_COLUMNS) + "\n")

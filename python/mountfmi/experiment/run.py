@@ -12,7 +12,8 @@ from typing import Optional
 import numpy as np
 
 from .engines import make_engine
-from .methods import RUNNERS, linearize_monolithic, linearize_stitched, reference
+from .methods import (RUNNERS, _rel, judge, linearize_monolithic, linearize_stitched,
+                      reference, tolerance_of)
 from .options import DEFAULTS, check_options
 from .. import mounts
 from .request import ASSEMBLIES, METHODS, check_fmi, fmu_folder, validate_params
@@ -121,6 +122,12 @@ def transmissibility(mount: str, freq_hz, params: Optional[dict] = None,
                                   "separately, coupled in the frequency domain (the base "
                                   "is a source and needs no linearisation)")
         f_out = freqs
+        try:   # the other linearisation, for the agreement of the two
+            other = (linearize_stitched if assembly == "monolithic"
+                     else linearize_monolithic)(mount, p, fmu_dir, freqs)
+            info["validity_parts"] = {"agreement": _rel(other, H)}
+        except mounts.CatalogueError:   # the catalogue lacks the other assembly's FMUs
+            info["validity_parts"] = {}
     else:
         eng = make_engine(mount, assembly, p, fmu_dir, o["tolerance"], engine, master_options,
                           o["substeps"])
@@ -131,6 +138,9 @@ def transmissibility(mount: str, freq_hz, params: Optional[dict] = None,
         info["engine"] = eng.describe()
         info["communication_steps"] = int(eng.steps)
     info["seconds"] = time.perf_counter() - t0
+    f_out, H = np.asarray(f_out, float), np.asarray(H, complex)
+    validity, codes = judge(method, f_out, H, info.pop("validity_parts", {}),
+                            tolerance_of(method, "direct" if direct else "master"), info)
     ref = reference(mount, p, fmu_dir, f_out, info)
-    return TransmissibilityResult(mount, p, method, assembly, np.asarray(f_out, float),
-                                  np.asarray(H, complex), coherence, ref, info)
+    return TransmissibilityResult(mount, p, method, assembly, f_out, H, coherence, ref, info,
+                                  validity, codes)
