@@ -43,8 +43,10 @@ __all__ = ["columns", "param_columns", "unit_text", "Curve", "Line", "Figure",
 
 #: The columns after the parameters: one row per mount, parameter set and frequency.
 _DATA_COLUMNS = ("frequency_hz", "magnitude", "phase_deg", "closed_form_magnitude",
-                 "closed_form_phase_deg")
-_STR_COLUMNS = ("mount", "method", "assembly")
+                 "closed_form_phase_deg", "validity")
+#: validity: the method's estimate of its own relative error; warning: "" or the code of
+#: the measure above its tolerance (experiment.methods.judge).
+_STR_COLUMNS = ("mount", "method", "assembly", "warning")
 
 
 def param_columns(rows: Optional[Iterable[Mapping]] = None, fmu_dir=None) -> tuple:
@@ -66,7 +68,8 @@ def param_columns(rows: Optional[Iterable[Mapping]] = None, fmu_dir=None) -> tup
 
 def columns(rows: Optional[Iterable[Mapping]] = None, fmu_dir=None) -> tuple:
     """Column order of the tidy table: mount, the parameters, the data, method, assembly."""
-    return ("mount",) + param_columns(rows, fmu_dir) + _DATA_COLUMNS + ("method", "assembly")
+    return ("mount",) + param_columns(rows, fmu_dir) + _DATA_COLUMNS + ("method", "assembly",
+                                                                      "warning")
 
 
 def unit_text(name: str, fmu_dir=None) -> str:
@@ -253,6 +256,8 @@ class Curve:
     phase_deg: np.ndarray
     closed_form_magnitude: np.ndarray
     closed_form_phase_deg: np.ndarray
+    validity: Optional[np.ndarray] = None
+    warning: Optional[list] = None
 
     @property
     def label(self) -> str:
@@ -287,11 +292,12 @@ def curves_from_rows(rows: Iterable[Mapping]) -> list[Curve]:
         r0 = buf[0]
         params = {p: float(r0[p]) for p in _parameter_order(r0["mount"], pcols)
                   if r0.get(p) is not None}
-        arr = {c: np.array([np.nan if r[c] is None else float(r[c]) for r in buf])
+        arr = {c: np.array([np.nan if r.get(c) is None else float(r[c]) for r in buf])
                for c in _DATA_COLUMNS}
         curves.append(Curve(r0["mount"], params, r0["method"], r0["assembly"],
                             arr["frequency_hz"], arr["magnitude"], arr["phase_deg"],
-                            arr["closed_form_magnitude"], arr["closed_form_phase_deg"]))
+                            arr["closed_form_magnitude"], arr["closed_form_phase_deg"],
+                            arr["validity"], [str(r.get("warning") or "") for r in buf]))
 
     for r in rows:
         key = (r["mount"],) + tuple(r.get(p) for p in pcols) + (r["method"], r["assembly"])
@@ -340,14 +346,51 @@ def magnitude_at(freq_hz, magnitude, f: float, reach: float = 0.01) -> Optional[
     return float(m[i] * math.exp(slope * math.log(f / fr[i])))
 
 
-def curve_summary(curve: Curve, fmu_dir=None) -> dict:
+def _features_on_model(f, m, cfm, T):
+    """curve_features of the measured |T| located on the model: between the samples the
+    measured curve is the exact |T(f)| times the measured-to-exact ratio interpolated in
+    log f (smooth: the method's error), so a peak is the maximum of that product
+    (minimize_scalar, bounded by the samples around the grid maximum) and the crossing
+    its root of |T| = 1 (brentq); both are the exact T's where the data match it."""
+    from scipy import optimize
+    x, ratio = np.log(f), np.log(m / cfm)
+
+    def meas(xx):
+        return float(np.abs(T(np.array([math.exp(xx)]))[0])) * math.exp(np.interp(xx, x, ratio))
+
+    def peak_near(i):
+        r = optimize.minimize_scalar(lambda xx: -meas(xx), bounds=(x[i - 1], x[i + 1]),
+                                     method="bounded", options={"xatol": 1e-12})
+        return float(math.exp(r.x)), -float(r.fun)
+
+    peaks = tuple(peak_near(i) for i in cf._local_maxima(m))
+    ig = int(np.argmax(m))
+    if 0 < ig < len(m) - 1:
+        (peak_hz, peak_mag), edge = peak_near(ig), False
+    else:
+        peak_hz, peak_mag, edge = float(f[ig]), float(m[ig]), True
+    crossing = None
+    for i in range(ig, len(m) - 1):
+        if m[i] >= 1.0 > m[i + 1]:
+            crossing = float(math.exp(optimize.brentq(lambda xx: meas(xx) - 1.0, x[i], x[i + 1],
+                                                      xtol=1e-14)))
+            break
+    return cf.CurveFeatures(peak_hz, peak_mag, edge, crossing, cf.interp_loglog(f, m, 10.0),
+                            cf.interp_loglog(f, m, 100.0), peaks)
+
+
+def curve_summary(curve: Curve, fmu_dir=None, warnings=(), notes=()) -> dict:
     """Features of one curve from the FMU data, the closed form's exact features over the
     same range, the static stiffness and the largest deviation from the closed form (the
     exact transfer function of the catalogue of `fmu_dir`, default fmus/). A curve without
     closed_form_* values (a mount that is not linear) gets its FMU features only and
-    "no_closed_form", the sentence that says so."""
+    "no_closed_form", the sentence that says so. Peaks and the crossing are located
+    between the samples on the exact T(s) where there is one (`_features_on_model`),
+    else by a parabola in log-log ("feature_location" says which). warnings/notes: the
+    experiment's sentences; "flagged_points" counts the rows with a warning code."""
     f, m = curve.frequency_hz, curve.magnitude
     feat = cf.curve_features(f, m)
+    where = "parabola through the three samples around each maximum (log-log)"
     m10, m100 = magnitude_at(f, m, 10.0), magnitude_at(f, m, 100.0)
     slope = None
     if m10 is not None and m100 is not None:
@@ -369,6 +412,9 @@ def curve_summary(curve: Curve, fmu_dir=None) -> dict:
     else:
         T = lambda fq: mount.transmissibility(fq, **p)  # noqa: E731
         ex = cf.exact_features_of(T, float(f[0]), float(f[-1]))
+        feat = _features_on_model(f, m, curve.closed_form_magnitude, T)
+        where = ("on the exact T(s) times the measured/exact ratio, refined between the "
+                 "samples (minimize_scalar, brentq)")
         exact_at = {fq: float(np.abs(T(fq))) for fq in (10.0, 100.0)}
         rel = np.abs(m - curve.closed_form_magnitude) / curve.closed_form_magnitude
         dph = np.abs(_wrap_deg(curve.phase_deg - curve.closed_form_phase_deg))
@@ -384,6 +430,7 @@ def curve_summary(curve: Curve, fmu_dir=None) -> dict:
         "peak_at_edge": feat.peak_at_edge,
         "peaks": [list(pk) for pk in feat.peaks],
         "crossing_hz": _opt(feat.crossing_hz),
+        "feature_location": where,
         "magnitude_10hz": _opt(m10),
         "magnitude_100hz": _opt(m100),
         "slope_10_100hz_db_per_decade": slope,
@@ -396,6 +443,15 @@ def curve_summary(curve: Curve, fmu_dir=None) -> dict:
             "magnitude_10hz": exact_at[10.0], "magnitude_100hz": exact_at[100.0],
         },
     }
+    flagged = sum(1 for c in (curve.warning or []) if c)
+    out["warnings"] = list(warnings) or ([f"{flagged} of {f.size} points carry a warning "
+                                          "code (the table's warning column)"]
+                                         if flagged else [])
+    out["flagged_points"] = flagged
+    out["max_validity"] = (None if curve.validity is None or not np.any(np.isfinite(
+        curve.validity)) else float(np.nanmax(curve.validity)))
+    if notes:
+        out["notes"] = list(notes)
     if none:
         out["no_closed_form"] = none
     return out
@@ -548,19 +604,34 @@ def _typeI_low_band_spread(curves: Sequence[Curve]) -> Optional[float]:
     return float((db.max(0) - db.min(0)).max())
 
 
-def summarize(curves: Sequence[Curve], fmu_dir=None) -> dict:
+def _messages_of(curve: Curve, messages) -> tuple:
+    """(warnings, notes) of `curve` from messages [(mount, params, method, assembly,
+    warnings, notes)] (the experiments' info, which the table does not hold)."""
+    for mount, params, method, assembly, w, n in messages or ():
+        if (method, assembly) == (curve.method, curve.assembly) and curve.matches(mount, **{
+                k: float(v) for k, v in params.items()}) and set(params) <= set(curve.params):
+            return list(w), list(n)
+    return [], []
+
+
+def summarize(curves: Sequence[Curve], fmu_dir=None, messages=None) -> dict:
     """{"curves": [curve_summary...], "checks": article_checks(...)} as JSON-ready data
     (the closed forms from the catalogue of `fmu_dir`, default fmus/); "no_closed_form":
-    the sentences of the mounts without one, when there are such."""
+    the sentences of the mounts without one, when there are such. messages: the
+    experiments' warnings and notes, [(mount, params, method, assembly, warnings,
+    notes)]; "curves_with_warnings" counts the curves that carry any."""
     summaries = []
     for c in curves:
+        w, n = _messages_of(c, messages)
         try:
-            summaries.append(curve_summary(c, fmu_dir))
+            summaries.append(curve_summary(c, fmu_dir, w, n))
         except ValueError as exc:  # e.g. a failed estimate (NaN, |T| <= 0): say so, go on
             summaries.append({"mount": c.mount, "params": dict(c.params), "method": c.method,
-                              "assembly": c.assembly, "error": str(exc)})
+                              "assembly": c.assembly, "error": str(exc),
+                              "warnings": w + [f"no features: {exc}"]})
     checks = article_checks([s for s in summaries if "error" not in s], curves)
     out = {"curves": summaries, "checks": checks,
+           "curves_with_warnings": sum(1 for s in summaries if s.get("warnings")),
            "natural_frequency_hz": float(cf.natural_frequency_hz(250.0, 16000.0))}
     none = list(dict.fromkeys(s["no_closed_form"] for s in summaries if s.get("no_closed_form")))
     if none:   # a mount whose equations are not linear: no reference, said plainly
@@ -600,7 +671,17 @@ def summary_markdown(summary: Mapping, extra: Optional[Mapping] = None) -> str:
             f"| {_fmt(s['crossing_hz'], 5)} | {_fmt(s['magnitude_10hz'], 5)} "
             f"| {_fmt(s['magnitude_100hz'], 5)} | {s['static_stiffness_N_per_m']:.6g} "
             f"| {s['max_magnitude_rel_error']:.2e} | {s['max_phase_error_deg']:.2e} |")
-    lines += ["", "Peak and crossing from the FMU samples (parabolic refinement in log-log); "
+    warned = [s for s in summary["curves"] if s.get("warnings")]
+    lines += ["", f"Curves with warnings: {len(warned)} of {len(summary['curves'])}."]
+    for s in warned:
+        lines.append(f"- **warning** {s['mount']} ({param_text(s['params'])}): "
+                     + "; ".join(s["warnings"]))
+    notes = list(dict.fromkeys(n for s in summary["curves"] for n in s.get("notes", [])))
+    for n in notes:
+        lines.append(f"- note: {n}")
+    lines += ["", "Peak and crossing located between the FMU samples on the exact T(s) "
+              "times the measured/exact ratio (parabolic refinement in log-log where there "
+              "is no closed form); "
               "'edge': the maximum sits on the lowest frequency (no resonance peak); "
               "crossing 'none': |T| never falls from >= 1 below 1 in the range. Static "
               "stiffness k(0) from the closed form. Errors: largest deviation of the FMU "

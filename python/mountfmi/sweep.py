@@ -117,7 +117,7 @@ LOCK_FILE = ".sweep.lock"
 CHECKSUM = "sha256"
 _MANIFEST_VERSION = 1
 _ROW_FIELDS = ("frequency_hz", "magnitude", "phase_deg", "closed_form_magnitude",
-               "closed_form_phase_deg")
+               "closed_form_phase_deg", "validity")
 
 
 class SweepError(Exception):
@@ -402,10 +402,13 @@ def run_task(task: Union[Task, Mapping], fmu_dir: Optional[str] = None) -> dict:
     cfp = getattr(res, "closed_form_phase_deg", None)
     if cfm is None or cfp is None:   # not linear: no closed form (NaN here, empty cells)
         cfm = cfp = np.full(f.shape, np.nan)
+    val = getattr(res, "validity", None)
+    val = np.full(f.shape, np.nan) if val is None else np.asarray(val, float)
     rows = np.column_stack([f, mag, ph, np.asarray(cfm, float),
-                            np.asarray(cfp, float)]).tolist()
+                            np.asarray(cfp, float), val]).tolist()
+    codes = list(getattr(res, "warning", None) or [""] * f.size)
     return {"key": t.key, "task": t.to_dict(), "fields": list(_ROW_FIELDS),
-            "rows": rows, "seconds": seconds,
+            "rows": rows, "warning": codes, "seconds": seconds,
             "worker": f"{socket.gethostname()}:{os.getpid()}",
             "info": _jsonable(getattr(res, "info", None) or {})}
 
@@ -831,6 +834,10 @@ def _journal_problem(raw: bytes, task: Task):
                 isinstance(v, (int, float)) and not isinstance(v, bool) for v in r)
                 for r in rows)):
         return None, "does not hold rows of numbers"
+    codes = entry.get("warning")
+    if codes is not None and (not isinstance(codes, list) or len(codes) != len(rows)
+                              or not all(isinstance(c, str) for c in codes)):
+        return None, "does not hold a warning code a row"
     return entry, None
 
 
@@ -952,15 +959,27 @@ def _rows_of(task: Task, entry: Mapping) -> list[dict]:
     for c, v in p.items():              # a mount of another catalogue (--fmu-dir)
         base.setdefault(c, v)
     out = []
-    for vals in entry["rows"]:
+    codes = entry.get("warning") or [""] * len(entry["rows"])
+    for vals, code in zip(entry["rows"], codes):
         r = dict(base)
         r.update(zip(entry["fields"], (float(v) for v in vals)))
-        for c in ("closed_form_magnitude", "closed_form_phase_deg"):
-            if r.get(c) is not None and r[c] != r[c]:   # NaN: no closed form, empty cell
+        for c in ("closed_form_magnitude", "closed_form_phase_deg", "validity"):
+            if r.get(c) is not None and r[c] != r[c]:   # NaN: none, empty cell
                 r[c] = None
         r["method"] = task.method
         r["assembly"] = task.assembly
+        r["warning"] = str(code)
         out.append(r)
+    return out
+
+
+def _curve_messages(plan: _Plan, done: Mapping) -> list:
+    """(task, warnings, notes) of every curve, from the journal entries' info."""
+    out = []
+    for t in plan.tasks:
+        info = done[t.key].get("info") or {}
+        out.append((t, [str(w) for w in info.get("warnings", [])],
+                    [str(n) for n in info.get("notes", [])]))
     return out
 
 
@@ -1141,7 +1160,16 @@ def _execute_locked(plan: _Plan, t0: float) -> SweepResult:
     with _writing(table):
         report.write_table(rows, table, plan.fmt)
     curves = report.curves_from_rows(rows)
-    summary = report.summarize(curves, plan.fmu_dir)
+    messages = _curve_messages(plan, done)
+    summary = report.summarize(curves, plan.fmu_dir,
+                               messages=[(t.mount, t.param_dict, t.method, t.assembly, w, n)
+                                         for t, w, n in messages])
+    for note in dict.fromkeys(n for _, _, ns in messages for n in ns):   # once each
+        print(f"note: {note}", file=sys.stderr)
+    for t, w, _ in messages:   # one line a curve with warnings, on the terminal
+        if w:
+            print(f"warning: {t.mount} {report.param_text(t.param_dict)}: " + "; ".join(w),
+                  file=sys.stderr)
     if plan.plots:
         _hold("figures")
     with _writing(f"the figures in {out}"):
