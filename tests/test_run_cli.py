@@ -35,7 +35,7 @@ def test_run_writes_csv_with_exact_columns(tmp_path, capsys):
     header, rows = read_csv(out)
     assert header == list(CSV_COLUMNS) == ["frequency_hz", "magnitude", "phase_deg",
                                            "coherence", "closed_form_magnitude",
-                                           "closed_form_phase_deg"]
+                                           "closed_form_phase_deg", "validity", "warning"]
     assert len(rows) == 25
     f = np.array([float(r[0]) for r in rows])
     np.testing.assert_allclose(f, np.geomspace(0.1, 100, 25))

@@ -106,7 +106,8 @@ def test_table_layout(article_run):
     assert article_run.table_path.name == "transmissibility.csv"
     assert list(rows[0]) == ["mount", "M", "K", "C", "Cd", "Kd", "frequency_hz",
                              "magnitude", "phase_deg", "closed_form_magnitude",
-                             "closed_form_phase_deg", "method", "assembly"]
+                             "closed_form_phase_deg", "validity", "method", "assembly",
+                             "warning"]
     assert len(rows) == 12 * 200
     f = np.geomspace(0.1, 100.0, 200)
     for k, (mount, p) in enumerate(ARTICLE):

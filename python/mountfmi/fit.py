@@ -57,6 +57,7 @@ from __future__ import annotations
 
 import itertools
 import json
+import sys
 import math
 import time
 from dataclasses import dataclass
@@ -649,6 +650,20 @@ def register_cli(sub) -> None:
     p.set_defaults(func=_cmd_fit)
 
 
+def _input_warnings(path) -> int:
+    """How many rows of a CSV written by `run` (or a sweep table) carry a warning code
+    (the experiment's own judgement of its result); 0 for any other file."""
+    if Path(path).suffix.lower() != ".csv":
+        return 0
+    import csv
+    try:
+        with open(path, newline="", encoding="utf-8-sig") as fh:
+            rows = csv.DictReader(ln for ln in fh if not ln.lstrip().startswith("#"))
+            return sum(1 for r in rows if (r.get("warning") or "").strip())
+    except (OSError, UnicodeDecodeError, csv.Error):
+        return 0
+
+
 def _cmd_fit(args) -> int:
     from .cli import UsageError
     from . import measured as meas
@@ -682,11 +697,17 @@ def _cmd_fit(args) -> int:
                   args.s_real, fmu_model, covariance=args.covariance)
     except (ValueError, meas.MissingDependency, TypeError) as exc:
         raise UsageError(f"fit: {exc}") from None
+    flagged = _input_warnings(path)
+    if flagged:
+        print(f"warning: --measured {path.name}: {flagged} of {frf.frequency_hz.size} points "
+              "carry a warning code of the experiment that made them (its warning column); "
+              "the fit inherits their error", file=sys.stderr)
     out = Path(args.out) if args.out else Path("results") / f"fit-{time.strftime('%Y%m%d-%H%M%S')}"
     out.mkdir(parents=True, exist_ok=True)
     print(res.table())
     with open(out / "fit.json", "w") as fh:
-        json.dump({"measured": str(path), **res.to_dict()}, fh, indent=2)
+        json.dump({"measured": str(path), "measured_flagged_points": flagged,
+                   **res.to_dict()}, fh, indent=2)
     write_fit_csv(res, out / "fit.csv")
     if not args.no_plot:
         plot_fit(res, out / "fit.png")

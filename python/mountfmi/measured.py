@@ -14,7 +14,8 @@ CSV (`read_csv`, `write_csv`)
         coherence  coherence | coh | gamma2                      (optional)
     or real | re and imag | im instead of magnitude and phase. Without a header line the
     columns are frequency, magnitude, phase in degrees[, coherence]. Other columns are
-    ignored (e.g. the model columns of `python -m mountfmi rig`).
+    ignored (e.g. the model columns of `python -m mountfmi rig`, the validity and the
+    text column warning of `python -m mountfmi run`, which `fit` reports).
 
 UFF 58 (`read_uff`, `write_uff`, through pyuff)
     The format LMS/Siemens Test.Lab exports. The transmissibility is the first dataset
@@ -136,9 +137,12 @@ def read_csv(path, s_real: Optional[float] = None) -> FRF:
     else:
         header = [_norm(h) for h in first]
         data_rows = rows[1:]
+    text_cols = set() if header is None else {i for i, h in enumerate(header)
+                                              if h == "warning"}   # run's codes: text
     try:
         data = np.array([[float(x) for x in r if x.strip() != ""] if header is None
-                         else [float(x) if x.strip() else np.nan for x in r]
+                         else [float(x) if x.strip() and i not in text_cols else np.nan
+                               for i, x in enumerate(r)]
                          for r in data_rows], dtype=float)
     except ValueError as exc:
         raise ValueError(f"{path.name}: a data row is not numeric ({exc})") from None

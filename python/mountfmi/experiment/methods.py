@@ -32,8 +32,8 @@ so.
 How each method judges its own result (VALIDITY; `judge` turns the measures into the
 per-frequency `validity` -- an estimate of |T / T_true - 1| from the data alone -- and a
 warning where it exceeds the method's stated TOLERANCE): stepped-sine compares the fits
-over the last two windows of fit_periods periods (settling) and the standard error of
-the fit from its residual; multisine the last two periods (periodicity) and the level of
+over the two halves of its fit window (settling) and the standard error of the fit from
+its residual; multisine the last two periods (periodicity) and the level of
 the non-excited bins beside each line (a transient or leakage shows there, a periodic
 steady state does not); chirp H1 against H2 and burst against burst (a response that has
 not died out in the quiet tail carries into the next burst), and refuses to run
@@ -67,7 +67,7 @@ TOLERANCE = {"linearize": 1e-6, "stepped-sine": 1e-3, "multisine": 1e-3, "chirp"
 
 #: What each measure of `judge` is (its code in the CSV's warning column).
 VALIDITY = {
-    "settling": "change of T between the fits over the last two windows of fit_periods",
+    "settling": "change of T between the fits over the two halves of the fit window",
     "fit": "standard error of the least-squares sine fits from their residual",
     "not-settled": "the settling check did not pass within max_time (measure: the "
                    "settling change)",
@@ -129,6 +129,8 @@ def judge(method, f, H, parts, tol, info):
     info["validity"] = {"tolerance": tol, "measures": {n: VALIDITY[n] for n in names},
                         "max": float(np.nanmax(val)) if np.any(np.isfinite(val) | np.isinf(val))
                         else None,
+                        "largest": {n: (float(np.max(P[j])) if np.max(P[j]) > -np.inf
+                                        else None) for j, n in enumerate(names)},
                         "flagged": len(flagged)}
     if flagged:
         i = max(flagged, key=lambda k: val[k])
@@ -247,13 +249,13 @@ def _method_stepped_sine(eng, freqs, o, info):
                 break
             sess.advance(max(4 * n_pp, int(math.ceil(1.0 / h))))
         nfit = o["fit_periods"] * n_pp
-        t, u, y = sess.arrays(last=2 * nfit + 1)
-        out[i], fit_se[i] = _sine_ratio(t[-nfit - 1:], u[-nfit - 1:], y[-nfit - 1:], f,
-                                        o["trend_degree"])
-        if t.size == 2 * nfit + 1:   # the window before: how much T still moves
-            prev, _ = _sine_ratio(t[:nfit + 1], u[:nfit + 1], y[:nfit + 1], f,
-                                  o["trend_degree"])
-            change[i] = _rel(prev, out[i])
+        t, u, y = sess.arrays(last=nfit + 1)
+        out[i], fit_se[i] = _sine_ratio(t, u, y, f, o["trend_degree"])
+        if o["fit_periods"] >= 2:   # how much T still moves: the two halves of the window
+            k = (o["fit_periods"] // 2) * n_pp   # (the window before may hold the fade-in)
+            a = _sine_ratio(t[:k + 1], u[:k + 1], y[:k + 1], f, o["trend_degree"])[0]
+            b = _sine_ratio(t[-k - 1:], u[-k - 1:], y[-k - 1:], f, o["trend_degree"])[0]
+            change[i] = _rel(a, b)
         settle.append((float(f), float(t[-1]), settled))
     unsettled = [f for f, _, ok in settle if not ok]
     info["run_length_s"] = [s for _, s, _ in settle]
@@ -502,7 +504,8 @@ def _method_impulse(eng, freqs, o, info):
     Hc = _interp_complex(cut.frequency_hz, cut.response, freqs)
     r = float(np.sqrt(np.mean(y[3 * q:] ** 2)) / max(np.sqrt(np.mean(y[2 * q:3 * q] ** 2)),
                                                       1e-300))
-    trunc = _rel(Hc, H) * (r / (1.0 - r) if r < 1.0 else np.inf)
+    change = _rel(Hc, H)
+    trunc = np.where(change == 0, 0.0, change * (r / (1.0 - r) if r < 1.0 else np.inf))
     tail = float(np.max(np.abs(y[-max(1, int(1.0 / h)):])) / max(np.max(np.abs(y)), 1e-300))
     info.update({"contact_time_s": tau, "step_s": h, "record_s": float(t[-1]),
                  "zero_padded_to": n_pad, "window": o["window"], "s_real": frf.s_real,
