@@ -254,7 +254,9 @@ def test_a_mount_that_is_not_linear_has_no_closed_form_and_every_output_says_so(
     assert cli.main(["run", "--mount", "series", "--method", "linearize", "--freq", "0.5:20:12",
                      "--fmu-dir", str(d), "--out", str(out)]) == 0
     assert "no closed form: series is not linear" in capsys.readouterr().out
-    assert out.read_text().splitlines()[1].endswith(",,")      # empty closed-form cells
+    header, row = (ln.split(",") for ln in out.read_text().splitlines()[:2])
+    assert [row[header.index(c)] for c in ("closed_form_magnitude", "closed_form_phase_deg")
+            ] == ["", ""]                                       # empty closed-form cells
     sw = tmp_path / "sweep"
     assert cli.main(["sweep", "--mount", "series", "--method", "linearize", "--freq",
                      "0.5:20:12:log", "--jobs", "1", "--fmu-dir", str(d), "--out", str(sw)]) == 0

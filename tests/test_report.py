@@ -41,7 +41,8 @@ def test_csv_round_trip_is_exact_and_atomic(tmp_path, article_rows):
     path = report.write_table(article_rows, tmp_path / "t.csv")
     assert [p.name for p in tmp_path.iterdir()] == ["t.csv"]  # no temp file left behind
     back = report.read_table(path)
-    assert back == [{c: r.get(c) for c in report.columns()} for r in article_rows]
+    assert back == [{c: r.get(c) if c != "warning" else (r.get(c) or "")   # "": none
+                     for c in report.columns()} for r in article_rows]
     with open(path, newline="") as fh:
         header = next(csv.reader(fh))
     assert tuple(header) == report.columns()
@@ -67,7 +68,8 @@ def test_parquet(tmp_path, article_rows):
         return
     path = report.write_table(article_rows, tmp_path / "t.parquet", "parquet")
     back = report.read_table(path)
-    assert back == [{c: r.get(c) for c in report.columns()} for r in article_rows]
+    assert back == [{c: r.get(c) if c != "warning" else (r.get(c) or "")   # "": none
+                     for c in report.columns()} for r in article_rows]
 
 
 def test_curves_from_rows_groups_in_order(article_rows):

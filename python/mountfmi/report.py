@@ -176,7 +176,8 @@ def write_table(rows: Sequence[Mapping], path, fmt: str = "csv") -> Path:
         raise RuntimeError("writing parquet needs pyarrow (pip install pyarrow) "
                            "or fastparquet with pandas")
     COLUMNS = columns(rows)
-    cols = {c: [r.get(c) for r in rows] for c in COLUMNS}
+    cols = {c: [r.get(c) if c != "warning" else (r.get(c) or "") for r in rows]
+            for c in COLUMNS}
     fd, tmp = tempfile.mkstemp(prefix="." + path.name + ".", suffix=".tmp", dir=path.parent)
     os.close(fd)
     try:

@@ -43,8 +43,8 @@ the change of T when the record is cut to 3/4, extrapolated by the decay ratio o
 last two quarters to the part the record misses; random the Welch resolution bias by
 Richardson (H1 again at half the segment length: the bias grows as df^2, so the
 difference is 3 times the bias at df) and the random error sqrt((1-g^2)/(2 n_d g^2)) of
-the coherence g^2 over n_d segments; linearize the agreement of the monolithic and
-the stitched linearisations.
+the coherence g^2 over n_d segments; linearize the rounding bound of its linear solves
+(eps cond(sI - A) times the cancellation; the directional derivatives are exact).
 """
 from __future__ import annotations
 
@@ -79,7 +79,8 @@ VALIDITY = {
                   "response the record misses",
     "resolution": "Welch resolution bias, (H1(df) - H1(2 df)) / 3 (Richardson)",
     "random": "random error from the coherence, sqrt((1 - g^2) / (2 n_d g^2))",
-    "agreement": "monolithic against stitched linearisation",
+    "conditioning": "rounding bound of the linear solve: eps cond(sI - A) times the "
+                    "cancellation in C x + D u",
     "interpolation": "linear interpolation from the FFT grid against a cubic spline",
     "non-finite": "T is not a finite number",
 }
@@ -571,14 +572,46 @@ def _method_random(eng, freqs, o, info):
     return freqs, H_out, coh_out
 
 
-def linearize_monolithic(mount, params, fmu_dir, freqs):
+def conditioning(lin, freqs, input_name, output_name):
+    """Rounding error bound of lin.frequency_response relative to its value: eps times
+    cond(sI - A) (the solve) times the cancellation |C||x| + |D||u| over |C x + D u|.
+    The directional derivatives are exact to rounding, so this is what can go wrong."""
+    eps = np.finfo(float).eps
+    n = lin.A.shape[0]
+    j = lin.outputs.index(output_name)
+    out = np.empty(np.size(freqs))
+    for k, f in enumerate(np.ravel(freqs)):
+        s = 2j * np.pi * f
+        u = np.zeros(len(lin.inputs), complex)
+        cur, w = input_name, 1.0 + 0j
+        while True:
+            if cur in lin.inputs:
+                u[lin.inputs.index(cur)] = w
+            if cur not in lin.input_derivatives:
+                break
+            cur, w = lin.input_derivatives[cur], w * s
+        if n:
+            M = s * np.eye(n) - lin.A
+            x = np.linalg.solve(M, lin.B @ u)
+            num = np.abs(lin.C[j]) @ np.abs(x) + np.abs(lin.D[j]) @ np.abs(u)
+            val = abs(lin.C[j] @ x + lin.D[j] @ u)
+            out[k] = eps * np.linalg.cond(M) * (num / val if val > 0 else np.inf)
+        else:
+            out[k] = eps
+    return out
+
+
+def linearize_monolithic(mount, params, fmu_dir, freqs, info=None):
     from .. import fmu as fmu_mod
     m = mounts.get(mount, fmu_dir)
     lin = fmu_mod.linearize(Path(fmu_dir) / f"{m.fmu('quarterCar')}.fmu", params)
+    if info is not None:
+        info["validity_parts"] = {"conditioning": conditioning(lin, freqs, "s_base",
+                                                               "s_body")}
     return lin.frequency_response(freqs, "s_base", "s_body")
 
 
-def linearize_stitched(mount, params, fmu_dir, freqs):
+def linearize_stitched(mount, params, fmu_dir, freqs, info=None):
     """Mount and Body FMUs linearised separately and coupled in the frequency domain:
     X = G_body F_b, F_b = G_a Y + G_b X  ->  X / Y = G_body G_a / (1 - G_body G_b)."""
     from .. import fmu as fmu_mod
@@ -591,6 +624,13 @@ def linearize_stitched(mount, params, fmu_dir, freqs):
     Ga = lm.frequency_response(freqs, "s_a", "f_b")
     Gb = lm.frequency_response(freqs, "s_b", "f_b")
     Gm = lb.frequency_response(freqs, "f", "s")
+    if info is not None:   # each solve, and the cancellation in 1 - Gm Gb
+        eps = np.finfo(float).eps
+        with np.errstate(divide="ignore", invalid="ignore"):
+            cancel = eps * (1.0 + np.abs(Gm * Gb)) / np.abs(1.0 - Gm * Gb)
+        info["validity_parts"] = {"conditioning": np.max([
+            conditioning(lm, freqs, "s_a", "f_b"), conditioning(lm, freqs, "s_b", "f_b"),
+            conditioning(lb, freqs, "f", "s"), cancel], axis=0)}
     return Gm * Ga / (1.0 - Gm * Gb)
 
 

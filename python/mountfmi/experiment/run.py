@@ -12,8 +12,8 @@ from typing import Optional
 import numpy as np
 
 from .engines import make_engine
-from .methods import (RUNNERS, _rel, judge, linearize_monolithic, linearize_stitched,
-                      reference, tolerance_of)
+from .methods import (RUNNERS, judge, linearize_monolithic, linearize_stitched, reference,
+                      tolerance_of)
 from .options import DEFAULTS, check_options
 from .. import mounts
 from .request import ASSEMBLIES, METHODS, check_fmi, fmu_folder, validate_params
@@ -113,21 +113,15 @@ def transmissibility(mount: str, freq_hz, params: Optional[dict] = None,
                    else assembly)
     if method == "linearize":
         if assembly == "monolithic":
-            H = linearize_monolithic(mount, p, fmu_dir, freqs)
+            H = linearize_monolithic(mount, p, fmu_dir, freqs, info)
             info["linearized"] = f"{cat_mount.quarter_car}.fmu directional derivatives"
         else:
-            H = linearize_stitched(mount, p, fmu_dir, freqs)
+            H = linearize_stitched(mount, p, fmu_dir, freqs, info)
             info["linearized"] = (f"{cat_mount.force_element}.fmu and "
                                   f"{cat_mount.fmu('body')}.fmu linearised "
                                   "separately, coupled in the frequency domain (the base "
                                   "is a source and needs no linearisation)")
         f_out = freqs
-        try:   # the other linearisation, for the agreement of the two
-            other = (linearize_stitched if assembly == "monolithic"
-                     else linearize_monolithic)(mount, p, fmu_dir, freqs)
-            info["validity_parts"] = {"agreement": _rel(other, H)}
-        except mounts.CatalogueError:   # the catalogue lacks the other assembly's FMUs
-            info["validity_parts"] = {}
     else:
         eng = make_engine(mount, assembly, p, fmu_dir, o["tolerance"], engine, master_options,
                           o["substeps"])
