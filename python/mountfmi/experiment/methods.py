@@ -81,7 +81,8 @@ VALIDITY = {
     "random": "random error from the coherence, sqrt((1 - g^2) / (2 n_d g^2))",
     "conditioning": "rounding bound of the linear solve: eps cond(sI - A) times the "
                     "cancellation in C x + D u",
-    "interpolation": "linear interpolation from the FFT grid against a cubic spline",
+    "interpolation": "linear interpolation from the FFT grid (multisine at='requested': "
+                     "between the lines) against a cubic spline",
     "non-finite": "T is not a finite number",
 }
 
@@ -304,7 +305,7 @@ def _method_multisine(eng, freqs, o, info):
     bands = _multisine_design(freqs, o, lambda f_top: _fs(eng, o, f_top))
     f_out = np.empty(freqs.size)
     H_out = np.empty(freqs.size, complex)
-    per, side = np.empty(freqs.size), np.empty(freqs.size)
+    per, side, interp = np.empty(freqs.size), np.empty(freqs.size), np.full(freqs.size, np.nan)
     binfo = []
     for b in bands:
         P, n_pp, h, ks = b["period"], b["n_pp"], b["h"], b["harmonics"]
@@ -330,7 +331,7 @@ def _method_multisine(eng, freqs, o, info):
             n_periods += 1
         t, u, y = sess.arrays(last=2 * n_pp)
         frf = est.multisine_frf(t, u, y, P, ks, transient_periods=0)
-        line_val = np.maximum(_rel(Hp[0], Hp[1]), _side_bins(y[-n_pp:], ks))
+        line_val = _side_bins(y[-n_pp:], ks)
         if o["at"] == "requested":
             fr = freqs[b["idx"]]
             mag = np.interp(fr, frf.frequency_hz, np.log(np.abs(frf.response)))
@@ -339,18 +340,23 @@ def _method_multisine(eng, freqs, o, info):
             H_out[b["idx"]] = np.exp(mag + 1j * ph)
             per[b["idx"]] = np.interp(fr, frf.frequency_hz, _rel(Hp[0], Hp[1]))
             side[b["idx"]] = np.interp(fr, frf.frequency_hz, line_val)
+            if ks.size >= 4:   # the interpolation against a cubic spline through the lines
+                from scipy.interpolate import CubicSpline
+                lm = np.log(np.abs(frf.response)) + 1j * np.unwrap(np.angle(frf.response))
+                interp[b["idx"]] = _rel(H_out[b["idx"]],
+                                        np.exp(CubicSpline(frf.frequency_hz, lm)(fr)))
         else:
             f_out[b["idx"]] = frf.frequency_hz
             H_out[b["idx"]] = frf.response
             per[b["idx"]] = _rel(Hp[0], Hp[1])
-            side[b["idx"]] = _side_bins(y[-n_pp:], ks)
+            side[b["idx"]] = line_val
         binfo.append({"f_lo": b["f_lo"], "f_hi": b["f_hi"], "period_s": P, "step_s": h,
                       "lines": int(len(ks)), "fade_s": t_fade, "periods": n_periods,
                       "converged": converged, "last_change": change})
     info["bands"] = binfo
     info["requested_hz"] = freqs.tolist()
     info["max_frequency_offset"] = float(np.max(np.abs(f_out / freqs - 1.0)))
-    info["validity_parts"] = {"periodicity": per, "leakage": side}
+    info["validity_parts"] = {"periodicity": per, "leakage": side, "interpolation": interp}
     if o["at"] != "requested" and info["max_frequency_offset"] > 0:
         info.setdefault("notes", []).append(
             "multisine: frequencies moved to the nearest harmonic of each band's period, "
