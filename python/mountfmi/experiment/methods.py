@@ -467,9 +467,10 @@ def _method_chirp(eng, freqs, o, info):
                       "tail_s": tail, "left_at_tail_end": left})
         if left > o["chirp_left_max"]:
             raise Unsuitable(
-                f"chirp cannot measure this mount: the response is still {100 * left:.3g} % of its peak at the end of "
-                f"the {tail:.3g} s quiet tail of the {f0:.3g}-{f1:.3g} Hz burst (its decay "
-                f"time is longer than the tail); use stepped-sine or multisine")
+                f"chirp cannot measure this mount: the response is still {100 * left:.3g} % "
+                f"of its peak at the end of the {tail:.3g} s quiet tail of the "
+                f"{f0:.3g}-{f1:.3g} Hz burst (its decay time is longer than the tail); use "
+                "stepped-sine or multisine")
     info["bands"] = binfo
     info["estimator"] = ("H1 = Puy/Puu over burst-long segments (one faded log sweep and "
                          "a quiet tail each, boxcar), linearly interpolated to the "
