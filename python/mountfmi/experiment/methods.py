@@ -105,10 +105,10 @@ def tolerance_of(method, engine="direct"):
 
 def _rel(a, b):
     """|a - b| / |b|, elementwise, inf where b is 0 and a is not."""
-    a, b = np.asarray(a, complex), np.asarray(b, complex)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        r = np.abs(a - b) / np.abs(b)
-    return np.where(np.abs(a - b) == 0, 0.0, r)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        a, b = np.asarray(a, complex), np.asarray(b, complex)
+        d = np.abs(a - b)
+        return np.where(d == 0, 0.0, d / np.abs(b))
 
 
 def judge(method, f, H, parts, tol, info):
@@ -513,7 +513,8 @@ def _method_impulse(eng, freqs, o, info):
     r = float(np.sqrt(np.mean(y[3 * q:] ** 2)) / max(np.sqrt(np.mean(y[2 * q:3 * q] ** 2)),
                                                       1e-300))
     change = _rel(Hc, H)
-    trunc = np.where(change == 0, 0.0, change * (r / (1.0 - r) if r < 1.0 else np.inf))
+    with np.errstate(invalid="ignore"):   # 0 x inf: no change, no truncation error
+        trunc = np.where(change == 0, 0.0, change * (r / (1.0 - r) if r < 1.0 else np.inf))
     tail = float(np.max(np.abs(y[-max(1, int(1.0 / h)):])) / max(np.max(np.abs(y)), 1e-300))
     info.update({"contact_time_s": tau, "step_s": h, "record_s": float(t[-1]),
                  "zero_padded_to": n_pad, "window": o["window"], "s_real": frf.s_real,
