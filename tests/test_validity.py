@@ -196,3 +196,23 @@ def test_summary_peak_is_located_on_the_curve():
     s = report.curve_summary(exact_curve)
     assert s["peak_magnitude"] == pytest.approx(s["closed_form"]["peak_magnitude"], rel=1e-10)
     assert s["crossing_hz"] == pytest.approx(s["closed_form"]["crossing_hz"], rel=1e-10)
+
+
+# ------------------------------------------------------------------ design
+
+def test_design_warns_when_its_two_sources_disagree(tmp_path, monkeypatch, capsys):
+    from mountfmi import comfort, design
+    exact = comfort.closed_form_frf
+
+    def off_by_one_percent(mount, **params):   # a wrong FRF source
+        frf = exact(mount, **params)
+        return lambda f, output: 1.01 * frf(f, output)
+
+    monkeypatch.setattr(comfort, "closed_form_frf", off_by_one_percent)
+    out = tmp_path / "d"
+    rc, _, err = run(["design", "--C", "1000", "--Kd", "8000", "--out", str(out),
+                      "--no-plots"], capsys)
+    assert rc == 0
+    assert [ln for ln in err.splitlines() if ln.startswith("warning:")] and "differ" in err
+    assert "**warning**" in (out / "summary.md").read_text()
+    assert "warning" in json.loads((out / "design.json").read_text())["cross_check"]

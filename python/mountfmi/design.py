@@ -32,6 +32,7 @@ import csv
 import io
 import json
 import math
+import sys
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -196,8 +197,15 @@ def run_study(road_class: str = "C", speed: float = 20.0, C_values: Sequence[flo
     return study
 
 
+#: Largest relative difference of the ride metrics between the two FRF sources (closed
+#: form, linearised FMU) at the article's points before the study warns: both are exact
+#: (measured 1e-12 or below), so more means one of them is wrong for these parameters.
+CROSS_CHECK_TOL = 1e-6
+
+
 def _cross_check(study: DesignStudy, road, fmu_dir: Path, points: int) -> dict:
-    """The other FRF source at the article's points: max relative difference."""
+    """The other FRF source at the article's points: max relative difference, and a
+    "warning" sentence above CROSS_CHECK_TOL (the study's judgement of itself)."""
     other = "fmu" if study.source == "closed-form" else "closed-form"
     missing = [n for n in sorted(set(twomass.fmu_name(m) for m, _, _ in ARTICLE_POINTS))
                if not (fmu_dir / f"{n}.fmu").is_file()]
@@ -217,8 +225,13 @@ def _cross_check(study: DesignStudy, road, fmu_dir: Path, points: int) -> dict:
         for name in ("weighted_rms_acceleration", "rms_travel", "rms_tyre_load"):
             a, b = getattr(m, name), getattr(pt.metrics, name)
             worst = max(worst, abs(a - b) / abs(b))
-    return {"against": "linearised FMUs" if other == "fmu" else "closed form",
-            "done": True, "max_relative_difference": worst}
+    out = {"against": "linearised FMUs" if other == "fmu" else "closed form",
+           "done": True, "max_relative_difference": worst}
+    if not worst <= CROSS_CHECK_TOL:
+        out["warning"] = (f"the ride metrics of the {study.source} and the {out['against']} "
+                          f"differ by {worst:.2g} (relative) at the article's points, above "
+                          f"{CROSS_CHECK_TOL:g}: one source is wrong for these parameters")
+    return out
 
 
 # --------------------------------------------------------------------------- outputs
@@ -411,6 +424,8 @@ def summary_markdown(study: DesignStudy, f: Optional[Mapping] = None) -> str:
                  f"relative difference {cc['max_relative_difference']:.1e}.")
     else:
         L.append(f"- Cross-check against the {cc.get('against')}: not done ({cc.get('reason')}).")
+    if cc.get("warning"):
+        L.append(f"- **warning**: {cc['warning']}")
     L.append(f"- Grid: C = {', '.join(f'{p.C:g}' for p in study.select('parallel'))} N s/m; "
              f"Kd = {', '.join(f'{k:g}' for k in sorted({p.Kd for p in study.select('typeII')}))} N/m; "
              f"{len(study.points)} design points in {study.seconds:.1f} s.")
@@ -652,4 +667,6 @@ def _cmd_design(args) -> int:
           f"a_w = {f['best_typeII'].a_w:.3f} m/s^2")
     for k, path in files.items():
         print(f"  {path}")
+    if study.cross_check.get("warning"):
+        print(f"warning: {study.cross_check['warning']}", file=sys.stderr)
     return 0
