@@ -15,7 +15,8 @@ The package is split by what the parts are, each importing only those above it:
     options   the methods' options, their defaults and checks
     result    TransmissibilityResult and its CSV
     engines   the drivers: a direct single-FMU session, or a cosim.Master session
-    methods   the methods, each engine + frequencies -> T
+    methods   the methods, each engine + frequencies -> T, and how each judges its
+              own result (TOLERANCE, VALIDITY, judge; Unsuitable: the method cannot work)
     run       transmissibility(): request -> engine -> method -> result
     cli       the `run` verb
 
@@ -28,10 +29,11 @@ from ..excitation import Faded
 from .cli import register_cli
 from .request import (ASSEMBLIES, FMI_VERSIONS, METHODS, check_fmi, default_fmu_dir,
                       fmu_folder, parse_freq, parse_set, validate_params)
+from .methods import TOLERANCE, Unsuitable, tolerance_of
 from .result import CSV_COLUMNS, TransmissibilityResult
 from .run import transmissibility
 
 __all__ = ["METHODS", "ASSEMBLIES", "TransmissibilityResult",
            "transmissibility", "validate_params", "parse_freq", "parse_set",
            "default_fmu_dir", "register_cli", "Faded", "CSV_COLUMNS", "FMI_VERSIONS",
-           "check_fmi", "fmu_folder"]
+           "check_fmi", "fmu_folder", "TOLERANCE", "Unsuitable", "tolerance_of"]
