@@ -12,7 +12,8 @@ from typing import Optional
 import numpy as np
 
 from .engines import make_engine
-from .methods import RUNNERS, linearize_monolithic, linearize_stitched, reference
+from .methods import (RUNNERS, judge, linearize_monolithic, linearize_stitched, reference,
+                      tolerance_of)
 from .options import DEFAULTS, check_options
 from .. import mounts
 from .request import ASSEMBLIES, METHODS, check_fmi, fmu_folder, validate_params
@@ -112,10 +113,10 @@ def transmissibility(mount: str, freq_hz, params: Optional[dict] = None,
                    else assembly)
     if method == "linearize":
         if assembly == "monolithic":
-            H = linearize_monolithic(mount, p, fmu_dir, freqs)
+            H = linearize_monolithic(mount, p, fmu_dir, freqs, info)
             info["linearized"] = f"{cat_mount.quarter_car}.fmu directional derivatives"
         else:
-            H = linearize_stitched(mount, p, fmu_dir, freqs)
+            H = linearize_stitched(mount, p, fmu_dir, freqs, info)
             info["linearized"] = (f"{cat_mount.force_element}.fmu and "
                                   f"{cat_mount.fmu('body')}.fmu linearised "
                                   "separately, coupled in the frequency domain (the base "
@@ -131,6 +132,9 @@ def transmissibility(mount: str, freq_hz, params: Optional[dict] = None,
         info["engine"] = eng.describe()
         info["communication_steps"] = int(eng.steps)
     info["seconds"] = time.perf_counter() - t0
+    f_out, H = np.asarray(f_out, float), np.asarray(H, complex)
+    validity, codes = judge(method, f_out, H, info.pop("validity_parts", {}),
+                            tolerance_of(method, "direct" if direct else "master"), info)
     ref = reference(mount, p, fmu_dir, f_out, info)
-    return TransmissibilityResult(mount, p, method, assembly, np.asarray(f_out, float),
-                                  np.asarray(H, complex), coherence, ref, info)
+    return TransmissibilityResult(mount, p, method, assembly, f_out, H, coherence, ref, info,
+                                  validity, codes)
