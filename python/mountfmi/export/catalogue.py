@@ -32,7 +32,10 @@ __all__ = ["ROLES", "MOUNT_ROLES", "SHARED_ROLES", "INTERFACES", "Interface", "D
 MOUNT_ROLES = ("forceElement", "quarterCar", "twoMassQuarterCar", "rig")
 SHARED_ROLES = ("body", "baseExcitation")
 ROLES = MOUNT_ROLES + SHARED_ROLES
-_KEYS = ("mount", "role", "inputDerivatives")
+_KEYS = ("mount", "role", "inputDerivatives", "signal")
+#: The base-motion signals a baseExcitation source can declare (`signal=`), the names
+#: mountfmi.mounts and the stitched assembly look them up by.
+SIGNALS = ("sine", "multisine", "random", "logChirp", "linearChirp", "pulse")
 _SHORT_NAME = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")
 
 
@@ -75,13 +78,17 @@ class Declaration:
     role: str
     mount: str | None   # None for the shared roles
     description: str    # the class's description string
+    signal: str | None = None   # baseExcitation only: which signal it makes
 
     @property
     def identifier(self) -> str:
         return self.cls.rsplit(".", 1)[-1]
 
     def manifest(self) -> dict:
-        return {"mount": self.mount, "role": self.role}
+        out = {"mount": self.mount, "role": self.role}
+        if self.signal is not None:
+            out["signal"] = self.signal
+        return out
 
 
 @dataclasses.dataclass
@@ -110,12 +117,19 @@ class Catalogue:
         return out
 
     def roles(self) -> dict:
-        """{"body": identifier, "baseExcitation": identifier}, None where not declared."""
+        """{"body": identifier, "baseExcitation": identifier}, None where not declared;
+        the base excitation is the sine source (the stitched assembly's default)."""
         out = {r: None for r in SHARED_ROLES}
         for d in self.declarations.values():
-            if d.mount is None:
+            if d.mount is None and (d.role != "baseExcitation" or d.signal == "sine"):
                 out[d.role] = d.identifier
         return out
+
+    def sources(self) -> dict:
+        """{signal: identifier} of the baseExcitation sources, in SIGNALS order."""
+        got = {d.signal: d.identifier for d in self.declarations.values()
+               if d.role == "baseExcitation"}
+        return {k: got[k] for k in SIGNALS if k in got}
 
 
 def _declaration(cls_name: str, cls) -> Declaration | None:
@@ -146,10 +160,19 @@ def _declaration(cls_name: str, cls) -> Declaration | None:
     if role in SHARED_ROLES and mount is not None:
         raise ModelicaError(f"{cls_name}: role \"{role}\" is shared by every mount: remove "
                             f"mount=\"{mount}\" from its __MountFMI annotation")
+    signal = ann.get("signal")
+    if role == "baseExcitation":
+        signal = "sine" if signal is None else signal
+        if signal not in SIGNALS:
+            raise ModelicaError(f"{cls_name}: unknown signal {signal!r} in __MountFMI: use one "
+                                f"of {', '.join(SIGNALS)}")
+    elif signal is not None:
+        raise ModelicaError(f"{cls_name}: signal=\"{signal}\" is for role=\"baseExcitation\" "
+                            "only: remove it")
     if mount is not None and not _SHORT_NAME.match(mount):
         raise ModelicaError(f"{cls_name}: mount=\"{mount}\" is not a short name: use letters, "
                             "digits and _ only, starting with a letter (e.g. mount=\"typeIV\")")
-    return Declaration(cls_name, role, mount, cls.comment or "")
+    return Declaration(cls_name, role, mount, cls.comment or "", signal)
 
 
 def read(tree, package: str) -> Catalogue:
@@ -164,10 +187,12 @@ def read(tree, package: str) -> Catalogue:
         d = _declaration(name, c)
         if d is None:
             continue
-        key = (d.mount, d.role)
+        key = (d.mount, d.role, d.signal)
         if key in claimed:
             what = (f"mount=\"{d.mount}\", role=\"{d.role}\"" if d.mount is not None
                     else f"role=\"{d.role}\"")
+            if d.signal is not None:
+                what += f", signal=\"{d.signal}\""
             raise ModelicaError(f"{claimed[key]} and {name} both declare {what}: one class per "
                                 "mount and role; change the mount name of one of them")
         claimed[key] = name
@@ -235,7 +260,10 @@ def from_model_description(xml_text) -> dict | None:
             if cat is None:
                 return None
             linear = cat.get("linear")
-            out = {"catalogue": {"mount": cat.get("mount"), "role": cat.get("role")},
+            entry = {"mount": cat.get("mount"), "role": cat.get("role")}
+            if cat.get("signal") is not None:
+                entry["signal"] = cat.get("signal")
+            out = {"catalogue": entry,
                    "linear": None if linear is None else linear == "true", "transfer": None}
             tf = next(el.iter("TransferFunction"), None)
             if tf is not None:

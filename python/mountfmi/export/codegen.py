@@ -305,6 +305,8 @@ def _catalogue_xml(iface, described: dict | None) -> None:
     cat = described["catalogue"]
     attrs = {"mount": cat["mount"]} if cat.get("mount") is not None else {}
     attrs["role"] = cat["role"]
+    if cat.get("signal") is not None:
+        attrs["signal"] = cat["signal"]
     if described.get("linear") is not None:
         attrs["linear"] = "true" if described["linear"] else "false"
     ET.SubElement(iface, "Catalogue", attrs)

@@ -234,6 +234,8 @@ _FUNCS = {
     "atan": ca.atan, "sinh": ca.sinh, "cosh": ca.cosh, "tanh": ca.tanh, "exp": ca.exp,
     "log": ca.log, "log10": lambda x: ca.log(x) / math.log(10), "sqrt": ca.sqrt,
     "abs": ca.fabs, "sign": ca.sign, "atan2": ca.atan2, "min": ca.fmin, "max": ca.fmax,
+    # exact on every platform (floor is an IEEE operation): repeated signals, mod(time, T)
+    "floor": ca.floor, "ceil": ca.ceil, "mod": lambda a, b: a - ca.floor(a / b) * b,
 }
 _BINARY = {
     "+": lambda a, b: a + b, "-": lambda a, b: a - b, "*": lambda a, b: a * b,

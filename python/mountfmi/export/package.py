@@ -18,6 +18,8 @@ its exact transfer function (transfer.py):
     "mounts": {<short name>: {"description": ..., "forceElement": <identifier> | null,
                "quarterCar": ..., "twoMassQuarterCar": ..., "rig": ...}}
     "roles": {"body": <identifier> | null, "baseExcitation": <identifier> | null}
+    "sources": {<signal>: <identifier>}  (the baseExcitation sources by `signal=`:
+               sine, multisine, random, logChirp, linearChirp, pulse)
 
 `linear` is null for classes outside the catalogue and for roles that carry no transfer
 function (twoMassQuarterCar, rig, body, baseExcitation); `transfer` is null unless linear.
@@ -516,6 +518,7 @@ def build_all(library: Path = DEFAULT_LIBRARY, out_dir: Path = DEFAULT_OUT,
     if MANIFEST_KEY3 in manifest:
         manifest[MANIFEST_KEY3] = dict(sorted(manifest[MANIFEST_KEY3].items()))
     manifest["mounts"], manifest["roles"] = cat.mounts(), cat.roles()
+    manifest["sources"] = cat.sources()
     tmp = manifest_path.with_suffix(".json.tmp")
     tmp.write_text(json.dumps(manifest, indent=2, sort_keys=False) + "\n")
     os.replace(tmp, manifest_path)
@@ -661,7 +664,8 @@ def _check_manifest(fmu_dir: Path, entries_now: dict, fix_for, known: set | None
             out.append(f"manifest.json: the entry of {ident}{' (FMI 3)' if v == 3 else ''} is "
                        f"stale ({', '.join(fields)}) -- run {fix_for(ident, [v])}")
     if cat is not None:
-        for key, now in (("mounts", cat.mounts()), ("roles", cat.roles())):
+        for key, now in (("mounts", cat.mounts()), ("roles", cat.roles()),
+                         ("sources", cat.sources())):
             if manifest.get(key) != now:
                 out.append(f"manifest.json: the catalogue's \"{key}\" is not what the library "
                            f"declares now -- run `python -m mountfmi build --fmi 2,3`")
