@@ -10,6 +10,7 @@ SIGNALS = [
     ex.Multisine.for_band(0.1, 100.0, 40, 20.0),
     ex.Multisine.for_band(0.5, 50.0, 20, 10.0, flat="acceleration"),
     ex.LogChirp(0.1, 100.0, 30.0, 1e-3, 0.2),
+    ex.LinearChirp(0.1, 20.0, 30.0, 1e-3, 0.2),
     ex.Pulse(1e-3, 0.05, start=0.1),
     ex.Pulse(0.1, 0.05, start=0.1, kind="velocity"),
     ex.BandLimitedRandom(1e-3, 0.5, 20.0, 0.05, seed=1),
@@ -90,6 +91,19 @@ def test_log_chirp():
         c.derivatives(0.0, 4)
 
 
+def test_linear_chirp():
+    c = ex.LinearChirp(0.5, 50.0, 10.0, 1e-3)
+    assert c.instantaneous_frequency_hz(10.0) == pytest.approx(50.0)
+    assert c.instantaneous_frequency_hz(5.0) == pytest.approx(25.25)
+    assert c.v(0.0) == pytest.approx(1e-3 * 2 * np.pi * 0.5)
+    # the phase is the integral of 2 pi f: zero crossings of s where it is a multiple of pi
+    t = np.linspace(0.0, 10.0, 200001)
+    phi = 2 * np.pi * (0.5 * t + 0.5 * 4.95 * t**2)
+    np.testing.assert_allclose(c.s(t), 1e-3 * np.sin(phi), atol=1e-15)
+    with pytest.raises(ValueError):
+        c.derivatives(0.0, 4)
+
+
 def test_pulse_shape_spectrum_and_smoothness():
     tau = 0.01
     p = ex.Pulse(1e-3, tau, start=0.02)
@@ -166,6 +180,7 @@ def test_iso8608_welch_matches_formula():
 
 @pytest.mark.parametrize("make", [
     lambda: ex.Sine(0.0, 1.0), lambda: ex.Sine(1.0, -1.0), lambda: ex.LogChirp(1, 1, 10),
+    lambda: ex.LinearChirp(1, 1, 10), lambda: ex.LinearChirp(1, 2, -1),
     lambda: ex.Pulse(1.0, 0.01, kind="force"), lambda: ex.BandLimitedRandom(1.0, 5, 6, 10),
     lambda: ex.ISO8608Road("A", float("nan"))])
 def test_invalid_arguments(make):

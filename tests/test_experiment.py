@@ -78,8 +78,10 @@ def test_transmissibility_rejects_bad_requests():
         E.transmissibility("series", [2.0, 1.0], method="linearize")
     with pytest.raises(ValueError, match="unknown option"):
         E.transmissibility("series", [1.0], method="multisine", colour="red")
-    with pytest.raises(ValueError, match="stitched-external"):
-        E.transmissibility("series", [1.0], method="multisine", assembly="stitched")
+    # the random source FMU takes 128 lines: decade-wide Welch bands need ~1300
+    with pytest.raises(ValueError, match="at most 128.*stitched-external"):
+        E.transmissibility("series", [1.0, 5.0], method="random", assembly="stitched",
+                           decade_bands=10.0)
 
 
 # ------------------------------------------------------------------------ linearize
@@ -179,7 +181,8 @@ def test_random_iso8608_road():
 # ------------------------------------------------------------------ stitched (fast)
 
 def test_stitched_stepped_sine_fast_representative():
-    """The 3-FMU co-simulation (BaseExcitation -> mount -> Body), coarse grid."""
+    """The 3-FMU co-simulation (BaseExcitation -> mount -> Body), coarse grid, faded in
+    by the source FMU's own envelope."""
     f = np.array([0.1, 1.0, 1.3, 10.0, 100.0])
     res = E.transmissibility("series", f, method="stepped-sine", assembly="stitched")
     _check(res, 5e-3, 0.5)
@@ -190,6 +193,46 @@ def test_stitched_external_multisine_fast_representative():
     f = np.geomspace(10.0, 100.0, 30)
     res = E.transmissibility("parallel", f, assembly="stitched-external")
     _check(res, 5e-3, 0.5)
+
+
+#: every time-domain method through the 3-FMU stitched assembly (the catalogue's source
+#: FMU of each method's signal): grid, method, and the method's own tolerance against the
+#: closed form (those of the monolithic tests above: random and chirp estimate on an FFT
+#: grid); the stitched and stitched-external curves must agree within 0.5 %, 0.5 deg
+STITCHED_METHODS = {
+    "stepped-sine": (np.array([0.1, 1.0, 1.3, 10.0, 100.0]), {}, 5e-3, 0.5),
+    "multisine": (np.geomspace(0.1, 100.0, 40), {}, 5e-3, 0.5),
+    "chirp": (np.geomspace(0.3, 30, 30), {}, 5e-3, 0.5),
+    "impulse": (np.geomspace(0.2, 50, 30), {}, 5e-3, 0.5),
+    # 1.5:1 Welch bands (the stitched default: the random source takes 128 lines) give
+    # this estimator 1.0-1.1 deg on this grid whatever runs the car (monolithic: 1.01)
+    "random": (np.geomspace(1.0, 50, 25), {"decade_bands": 1.5}, 0.02, 1.5),
+}
+
+
+@pytest.mark.parametrize("method", STITCHED_METHODS)
+def test_every_method_runs_on_the_stitched_assembly(method):
+    f, opts, mag_tol, ph_tol = STITCHED_METHODS[method]
+    mount = "typeII" if method == "impulse" else "series"
+    res = E.transmissibility(mount, f, method=method, assembly="stitched", **opts)
+    _check(res, mag_tol, ph_tol)
+    ext = E.transmissibility(mount, f, method=method, assembly="stitched-external", **opts)
+    np.testing.assert_allclose(res.frequency_hz, ext.frequency_hz, rtol=1e-12)
+    ratio = res.response / ext.response
+    assert np.max(np.abs(np.abs(ratio) - 1)) <= 5e-3
+    assert np.max(np.abs(np.angle(ratio, deg=True))) <= 0.5
+    assert res.info["engine"]["masters_built"] == 1     # one source FMU per method
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("mount", ARTICLE)
+def test_stitched_multisine_meets_target(mount):
+    res = E.transmissibility(mount, GRID, assembly="stitched")
+    _check(res, 5e-3, 0.5)
+    ext = E.transmissibility(mount, GRID, assembly="stitched-external")
+    ratio = res.response / ext.response
+    assert np.max(np.abs(np.abs(ratio) - 1)) <= 5e-3
+    assert np.max(np.abs(np.angle(ratio, deg=True))) <= 0.5
 
 
 @pytest.mark.slow

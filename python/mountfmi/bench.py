@@ -7,8 +7,9 @@ JSON), each with its goals and pass/miss:
    stitched series quarter car (BaseExcitation -> SeriesMount -> Body, three FMUs through
    mountfmi.cosim.Master) with the project's fastest time-domain method on that assembly
    at its default accuracy, ``experiment.transmissibility(..., method="stepped-sine",
-   assembly="stitched")`` (the only time-domain method the stitched assembly's sine-only
-   BaseExcitation FMU allows), against the naive way a user would do it with
+   assembly="stitched")``, and the same curve by the stitched multisine (the base from
+   the catalogue's BaseMultisine source FMU; goal >= 200x at 0.5 %, 0.5 deg) with the
+   stitched-external multisine beside it, against the naive way a user would do it with
    ``fmpy.simulate_fmu``: one simulation per frequency on the monolithic QuarterCarSeries
    FMU with an input table, 20 s settling plus 10 periods at 50 samples per period, a
    least-squares sine fit over the last 10 periods (TOOLCHAIN.md). The naive way is timed
@@ -19,7 +20,7 @@ JSON), each with its goals and pass/miss:
    (0.5 % in |T|, 0.5 deg: tests/test_experiment.py, stitched). Context rows (no goal):
    the monolithic multisine (the project's default method) and, in full runs, the same
    stitched curve with the master's Python loop instead of its compiled one (the ratio
-   of the two), with the previous default options, and the stitched-external multisine.
+   of the two) and with the previous default options.
    A diagnostic pass (first repeat) counts the master pieces (a run per frequency,
    continued until settled), communication steps and FMU internal steps.
 2. ``master``   -- `cosim.master.benchmark_overhead` on the stitched series quarter car:
@@ -81,6 +82,12 @@ GOALS = (
      "fast / naive max complex error (equal or better accuracy)"),
     ("curve", "fast_max_magnitude_error", "<=", 5e-3, "fast |T| error within its tolerance"),
     ("curve", "fast_max_phase_error_deg", "<=", 0.5, "fast phase error within its tolerance"),
+    ("curve", "stitched_multisine_speedup", ">=", 200.0,
+     "stitched 3-FMU multisine (source FMU) vs. naive fmpy, x"),
+    ("curve", "stitched_multisine_max_magnitude_error", "<=", 5e-3,
+     "stitched multisine |T| error within its tolerance"),
+    ("curve", "stitched_multisine_max_phase_error_deg", "<=", 0.5,
+     "stitched multisine phase error within its tolerance"),
     ("master", "gs1_ratio", "<=", 1.5, "master / bare loop, Gauss-Seidel extrap. 1"),
     ("master", "jacobi0_ratio", "<=", 1.5, "master / bare loop, Jacobi extrap. 0"),
     ("master", "gs1_python_ratio", "<=", 1.5, "the same with the master's Python loop"),
@@ -306,6 +313,18 @@ def bench_curve(fmu_dir: Path, sizes: dict, repeat: int, log: Callable) -> dict:
                                  / max(naive_err["max_complex_error"], 1e-300))
         row["magnitude_accuracy_ratio"] = (fast_err["max_magnitude_error"]
                                            / max(naive_err["max_magnitude_error"], 1e-300))
+        # the stitched 3-FMU multisine (the base from the catalogue's multisine source
+        # FMU), in the same run, with the stitched-external and monolithic ones beside it
+        for key, asm in (("stitched_multisine", "stitched"),
+                         ("stitched_external_multisine", "stitched-external")):
+            log(f"curve {k + 1}/{repeat}: {asm} multisine")
+            t0 = time.perf_counter()
+            sm = E.transmissibility(MOUNT, freqs, method="multisine", assembly=asm,
+                                    fmu_dir=fmu_dir)
+            row[f"{key}_s"] = time.perf_counter() - t0
+            row.update({f"{key}_{e}": v for e, v in _errors(sm.response,
+                                                            sm.closed_form).items()})
+            row[f"{key}_speedup"] = row["naive_extrapolated_s"] / row[f"{key}_s"]
         if sizes["context"]:
             t0 = time.perf_counter()
             ms = E.transmissibility(MOUNT, freqs, fmu_dir=fmu_dir)  # the default method
@@ -334,9 +353,6 @@ def bench_curve(fmu_dir: Path, sizes: dict, repeat: int, log: Callable) -> dict:
                 "master": {"extrapolation": 1}},
                 "the same curve with the options that were the defaults before "
                 "(extrapolation 1, 64 samples/period, h_max 4 ms, FMU rtol 1e-10)"),
-            "stitched_external_multisine": ("stitched-external", "multisine", {},
-                                            "mount + body FMUs, base from the master, "
-                                            "band multisines (defaults)"),
         }
         naive_med = statistics.median(r["naive_extrapolated_s"] for r in runs)
         out["context"] = {}

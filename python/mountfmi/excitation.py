@@ -9,6 +9,11 @@ signal is a small frozen dataclass with
     derivatives(t, order)     array (order + 1, *t.shape) of d^n s/dt^n, n = 0..order
     band_hz                   (fmin, fmax) of the excited band
 
+Each signal (and each wrapper below) is also a base-motion source FMU of the library
+(MountFMI.FMUs.BaseExcitation, BaseMultisine, BaseRandom, BaseLogChirp, BaseLinearChirp,
+BasePulse): the FMU evaluates the same formula, term by term, so the stitched assembly
+drives the mount with the signal the estimators are told about.
+
 Line-spectrum signals (Sine, Multisine, BandLimitedRandom, ISO8608Road) are sums of
 cosines A_k cos(w_k t + phi_k) and also expose frequencies_hz, amplitudes, phases
 (cosine convention) and, when the lines sit on a harmonic grid, `period`.
@@ -95,15 +100,17 @@ class _Lines(Excitation):
         return (float(self._f.min()), float(self._f.max()))
 
     def _nth(self, t, n):
+        # d^n/dt^n cos(th) = +-w^n cos(th) (n even) or +-w^n sin(th) (n odd), th = w t + phi:
+        # the formula the source FMUs evaluate (MountFMI.FMUs.BaseMultisine), term by term
         w = 2 * np.pi * self._f
-        coef = self._amp * w**n
-        ph = self._phase + n * np.pi / 2
+        coef = self._amp * w**n * (1.0 if n % 4 in (0, 3) else -1.0)
+        trig = np.cos if n % 2 == 0 else np.sin
         flat = t.reshape(-1)
         out = np.empty(flat.shape)
         step = max(1, _CHUNK // max(1, w.size))
         for i in range(0, flat.size, step):
             tt = flat[i:i + step, None]
-            out[i:i + step] = np.cos(tt * w + ph) @ coef
+            out[i:i + step] = trig(tt * w + self._phase) @ coef
         return out.reshape(t.shape)
 
 
@@ -348,6 +355,50 @@ class LogChirp(Excitation):
         if n == 3:
             return A * (cs * d3 - 3 * sn * d1 * d2 - cs * d1**3)
         raise ValueError("LogChirp provides derivatives up to order 3")
+
+
+@dataclass(frozen=True)
+class LinearChirp(Excitation):
+    """Linear sweep s = A sin(phi(t) + phase), f(t) = f0 + (f1 - f0) t / duration.
+
+    phi(t) = 2 pi (f0 t + k t^2 / 2), k = (f1 - f0) / duration: equal time per hertz, so
+    the high frequencies get most of the sweep (the log chirp's equal time per octave
+    suits a mount's wide band better; this one is the shaker tables' other classic).
+    """
+    f0: float
+    f1: float
+    duration: float
+    amplitude: float = 1e-3
+    phase: float = 0.0
+
+    def __post_init__(self):
+        _positive(f0=self.f0, f1=self.f1, duration=self.duration, amplitude=self.amplitude)
+        if self.f1 == self.f0:
+            raise ValueError("f1 must differ from f0")
+
+    @property
+    def band_hz(self) -> tuple:
+        return (min(self.f0, self.f1), max(self.f0, self.f1))
+
+    def instantaneous_frequency_hz(self, t):
+        return self.f0 + (self.f1 - self.f0) / self.duration * np.asarray(t, float)
+
+    def _nth(self, t, n):
+        A = self.amplitude
+        k = (self.f1 - self.f0) / self.duration
+        w = 2 * np.pi * (self.f0 + k * t)
+        dw = 2 * np.pi * k
+        ph = 2 * np.pi * (self.f0 * t + 0.5 * k * (t * t)) + self.phase
+        sn, cs = np.sin(ph), np.cos(ph)
+        if n == 0:
+            return A * sn
+        if n == 1:
+            return A * cs * w
+        if n == 2:
+            return A * (cs * dw - sn * w**2)
+        if n == 3:
+            return A * (-cs * w**3 - 3 * sn * w * dw)
+        raise ValueError("LinearChirp provides derivatives up to order 3")
 
 
 @dataclass(frozen=True)

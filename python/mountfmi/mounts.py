@@ -384,6 +384,9 @@ class Catalogue:
         self.fmi_version = fmi_version
         self.entries = dict(data.get("fmi3_models" if fmi_version == 3 else "models") or {})
         self.roles = {r: (data.get("roles") or {}).get(r) for r in SHARED_ROLES}
+        #: the base-motion sources by signal (the manifest's "sources": sine, multisine,
+        #: random, logChirp, linearChirp, pulse -> FMU identifier)
+        self.sources = dict(data.get("sources") or {})
         self.mounts = {n: Mount(self, n, e) for n, e in (data.get("mounts") or {}).items()}
         self._param_cache: dict = {}
         self._lock = threading.Lock()
@@ -407,6 +410,17 @@ class Catalogue:
                                ) from None
 
     get = __getitem__
+
+    def source(self, signal: str) -> str:
+        """The FMU (model identifier) of the baseExcitation source making `signal`."""
+        ident = self.sources.get(signal)
+        if ident is None:
+            raise CatalogueError(
+                f"no base-motion source FMU makes the signal {signal!r}: no class of "
+                f"MountFMI.FMUs declares __MountFMI(role=\"baseExcitation\", "
+                f"signal=\"{signal}\") (the sources are: "
+                f"{', '.join(f'{k} ({v})' for k, v in self.sources.items()) or 'none'})")
+        return ident
 
     def with_role(self, role: str) -> tuple:
         """Names of the mounts that have an FMU of `role` (e.g. "twoMassQuarterCar")."""

@@ -5,7 +5,8 @@ import pytest
 
 from mountfmi.cosim import (Assembly, AssemblyError, Component, Connection, ExternalInput,
                             Master, quarter_car)
-from mountfmi.excitation import Multisine, Sine
+from mountfmi.cosim.assembly import SOURCE_ENVELOPE
+from mountfmi.excitation import BandLimitedRandom, Faded, LogChirp, Multisine, Pulse, Sine
 
 FMUS = Path(__file__).resolve().parents[2] / "fmus"
 MOUNTS = ["parallel", "series", "typeI", "typeII", "typeIII"]
@@ -27,10 +28,31 @@ def test_parameter_routing_and_base_sine():
                     fmu_dir=FMUS, base=Sine(0.02, 3.0, 0.4))
     assert a.component("body").parameters == {"M": 300}
     assert a.component("mount").parameters == {"K": 2e4, "C": 900, "Kd": 5000}
-    assert a.component("base").parameters == {"amplitude": 0.02, "frequency": 3.0,
-                                              "phase": 0.4, "offset": 0.0}
+    assert a.component("base").parameters == {**SOURCE_ENVELOPE, "amplitude": 0.02,
+                                              "frequency": 3.0, "phase": 0.4, "offset": 0.0}
     mono = quarter_car("typeII", "monolithic", params={"M": 300, "Kd": 5000}, fmu_dir=FMUS)
     assert mono.component("car").parameters == {"M": 300, "Kd": 5000}
+
+
+def test_stitched_base_is_the_catalogue_source_of_the_signal():
+    """Each harness signal picks its source FMU (the manifest's "sources") and parameters."""
+    ms = Multisine(period=2.0, harmonics=(1, 3, 7), amplitudes=0.01)
+    a = quarter_car("series", "stitched", fmu_dir=FMUS, base=Faded(ms, 1.5))
+    base = a.component("base")
+    assert Path(base.fmu).name == "BaseMultisine.fmu"
+    p = base.parameters
+    assert (p["f1"], p["f2"], p["f3"], p["f4"]) == (0.5, 1.5, 3.5, 0.0)
+    assert (p["A3"], p["A4"], p["A32"]) == (0.01, 0.0, 0.0)
+    assert (p["phi2"], p["fade_in"], p["t_off"]) == (ms.phases[1], 1.5, -1.0)
+    blr = BandLimitedRandom(1e-3, 1.0, 10.0, df=0.1)     # 91 lines: over 32, within 128
+    assert Path(quarter_car("series", "stitched", fmu_dir=FMUS, base=blr)
+                .component("base").fmu).name == "BaseRandom.fmu"
+    for sig, fmu in ((LogChirp(1.0, 10.0, 5.0), "BaseLogChirp.fmu"),
+                     (Pulse(1e-3, 0.01), "BasePulse.fmu"), (Sine(1e-3, 2.0), "BaseExcitation.fmu")):
+        assert Path(quarter_car("series", "stitched", fmu_dir=FMUS, base=sig)
+                    .component("base").fmu).name == fmu
+    assert Path(quarter_car("series", "stitched", fmu_dir=FMUS)
+                .component("base").fmu).name == "BaseExcitation.fmu"
 
 
 def test_external_input_drives_declared_derivative():
@@ -48,9 +70,10 @@ def test_builder_errors():
         quarter_car("parallel", params={"Kd": 1.0}, fmu_dir=FMUS)
     with pytest.raises(AssemblyError, match="unknown quarter-car parameter 'X'"):
         quarter_car("parallel", params={"X": 1.0}, fmu_dir=FMUS)
-    with pytest.raises(AssemblyError, match="sine only.*stitched-external"):
+    with pytest.raises(AssemblyError, match="at most 128.*stitched-external"):
         quarter_car("parallel", "stitched", fmu_dir=FMUS,
-                    base=Multisine(period=1.0, harmonics=(1, 2), amplitudes=0.01))
+                    base=Multisine(period=1.0, harmonics=tuple(range(1, 200)),
+                                   amplitudes=0.01))
     with pytest.raises(AssemblyError, match="unknown quarter-car assembly"):
         quarter_car("parallel", "hybrid", fmu_dir=FMUS)
 

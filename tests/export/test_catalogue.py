@@ -20,6 +20,8 @@ FIVE = {"parallel": ("ParallelMount", "QuarterCarParallel", "TwoMassQuarterCarPa
         "typeII": ("ExtendedSeriesTypeII", "QuarterCarTypeII", "TwoMassQuarterCarTypeII", None),
         "typeIII": ("ExtendedSeriesTypeIII", "QuarterCarTypeIII", None, None)}
 PKG = package.DEFAULT_PACKAGE
+SOURCES = {"sine": "BaseExcitation", "multisine": "BaseMultisine", "random": "BaseRandom",
+           "logChirp": "BaseLogChirp", "linearChirp": "BaseLinearChirp", "pulse": "BasePulse"}
 
 
 @pytest.fixture
@@ -70,6 +72,7 @@ def test_the_library_declares_the_five_mounts_and_the_shared_parts():
         assert [mounts[m][r] for r in catalogue.MOUNT_ROLES] == list(idents)
         assert mounts[m]["description"]
     assert cat.roles() == {"body": "Body", "baseExcitation": "BaseExcitation"}
+    assert cat.sources() == SOURCES
     assert cat.body_parameters == ("M",)
 
 
@@ -94,12 +97,21 @@ def test_the_manifest_lists_exactly_the_library_mounts_with_their_fmus():
                 if m in FIVE:   # the shipped mounts are linear (a new one may not be)
                     assert e["linear"] is (True if role in transfer.ROLE_TRANSFER else None)
     for role, ident in manifest["roles"].items():
-        assert manifest["models"][ident]["catalogue"] == {"mount": None, "role": role}
+        want = {"mount": None, "role": role, **({"signal": "sine"} if role == "baseExcitation"
+                                                 else {})}
+        assert manifest["models"][ident]["catalogue"] == want
         assert manifest["models"][ident]["transfer"] is None
+    # the base-motion sources, one per signal, each built in FMI 2 and 3
+    assert manifest["sources"] == SOURCES
+    for signal, ident in SOURCES.items():
+        for key in ("models", "fmi3_models"):
+            assert manifest[key][ident]["catalogue"] == {"mount": None, "role": "baseExcitation",
+                                                         "signal": signal}
 
 
 @pytest.mark.parametrize("path", ["SeriesMount.fmu", "fmi3/QuarterCarTypeIII.fmu", "Body.fmu",
-                                  "fmi3/RigSeries.fmu"])
+                                  "fmi3/RigSeries.fmu", "BaseMultisine.fmu",
+                                  "fmi3/BasePulse.fmu"])
 def test_the_model_description_carries_the_same_declaration(path):
     fmu = package.DEFAULT_OUT / path
     manifest = json.loads((package.DEFAULT_OUT / "manifest.json").read_text())
@@ -158,8 +170,29 @@ def test_two_classes_claiming_one_mount_and_role_name_both(library, tmp_path):
 
 def test_two_bodies_are_an_error(library):
     lib, edit = library
-    edit("BaseExcitation", 'role="baseExcitation"', 'role="body"')
+    edit("BaseExcitation", 'role="baseExcitation", signal="sine"', 'role="body"')
     assert f"{PKG}.Body and {PKG}.BaseExcitation both declare role=\"body\"" in catalogue_error(lib)
+
+
+def test_source_signals_are_checked(library):
+    lib, edit = library
+    edit("BasePulse", 'signal="pulse"', 'signal="hammer"')
+    msg = catalogue_error(lib)
+    assert msg.startswith(f"{PKG}.BasePulse: unknown signal 'hammer'")
+    assert "sine, multisine, random, logChirp, linearChirp, pulse" in msg
+    edit("BasePulse", 'signal="hammer"', 'signal="sine"')
+    assert (f"{PKG}.BaseExcitation and {PKG}.BasePulse both declare "
+            'role="baseExcitation", signal="sine"') in catalogue_error(lib)
+    edit("BasePulse", 'role="baseExcitation", signal="sine"', 'role="body", signal="pulse"')
+    assert 'signal="pulse" is for role="baseExcitation" only' in catalogue_error(lib)
+
+
+def test_a_source_without_signal_is_the_sine(library):
+    lib, edit = library
+    edit("BaseExcitation", ', signal="sine"', "")
+    cat = package.read_catalogue(frontend.load_library(lib))
+    assert cat.sources()["sine"] == "BaseExcitation"
+    assert cat.roles()["baseExcitation"] == "BaseExcitation"
 
 
 def test_a_missing_output_of_the_role_is_named(library):

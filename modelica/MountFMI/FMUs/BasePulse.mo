@@ -2,7 +2,7 @@ within MountFMI.FMUs;
 model BasePulse "Hammer-like base displacement pulse amplitude sin^4(pi (tau - start) / contact_time): no inputs, motion out"
   extends MountFMI.Sources.PartialBaseMotion;
   parameter Real amplitude(unit="m", quantity="Length") = 1e-3 "Peak base displacement";
-  parameter Real contact_time(unit="s", quantity="Time", min=0) = 0.005 "Length of the pulse";
+  parameter Real contact_time(unit="s", quantity="Time", min=0) = 0.05 "Length of the pulse";
   parameter Real start(unit="s", quantity="Time") = 0.1 "Start of the pulse";
 protected
   Real p(unit="s") "Time into the pulse";
@@ -17,7 +17,7 @@ equation
   g1 = if p > 0 and p < contact_time then amplitude*(0.5*w1*sin(w1*p) - 0.125*w2*sin(w2*p)) else 0;
   g2 = if p > 0 and p < contact_time then amplitude*(0.5*w1^2*cos(w1*p) - 0.125*w2^2*cos(w2*p)) else 0;
   annotation(__MountFMI(role="baseExcitation", signal="pulse"),
-    experiment(StartTime=0, StopTime=2, Tolerance=1e-8, Interval=0.0001),
+    experiment(StartTime=0, StopTime=0.5, Tolerance=1e-8, Interval=0.0005),
     Documentation(info="<html>
 <p>The base pulse of the impulse method (<code>mountfmi.excitation.Pulse</code>,
 kind displacement): <code>g = amplitude sin<sup>4</sup>(pi (tau - start) / contact_time)</code>

@@ -30,13 +30,15 @@ from pathlib import Path
 from typing import Mapping, Sequence
 
 import networkx as nx
+import numpy as np
 
 from .. import mounts
 from ..fmu import FMUError, LoadedFMU, open_fmu
 from ..parameters import any_mount, check as check_parameters
 
 __all__ = ["AssemblyError", "Component", "Connection", "ExternalInput", "Assembly",
-           "FMUInfo", "fmu_info", "quarter_car", "default_fmu_dir"]
+           "FMUInfo", "fmu_info", "quarter_car", "default_fmu_dir", "base_source",
+           "SOURCE_LINES", "SOURCE_ENVELOPE"]
 
 
 class AssemblyError(ValueError):
@@ -408,24 +410,96 @@ class Assembly:
 
 # --------------------------------------------------------------------- quarter car
 
-def _sine_parameters(signal) -> dict:
-    from ..excitation import Sine
-    if signal is None:
-        return {}
-    if not isinstance(signal, Sine):
-        raise AssemblyError(
-            f"the stitched quarter car's BaseExcitation FMU produces a sine only, got "
-            f"{type(signal).__name__}; use assembly='stitched-external' for other signals")
-    return {"amplitude": float(signal.amplitude), "frequency": float(signal.frequency_hz),
-            "phase": float(signal.phase), "offset": 0.0}
+#: Lines each line-spectrum source FMU takes (its fixed set of scalar parameters).
+SOURCE_LINES = {"multisine": 32, "random": 128}
+
+
+def base_source(signal) -> tuple[str, dict]:
+    """(signal, parameters) of the base-motion source FMU that makes `signal`, a harness
+    signal of mountfmi.excitation: the catalogue's source of that signal name
+    (``__MountFMI(role="baseExcitation", signal=...)``) with these parameter values makes
+    the same s, v, a (tests/cosim/test_sources.py, to 1e-12).
+
+    The wrappers map onto the envelope every source shares (Sources.PartialBaseMotion):
+    Repeated(period) of Faded(fade_in from 0, t_off, fade_out) of Shifted(delay) of the
+    signal, each optional and in that order; Tabulated and Slot stand for what they hold.
+    A multisine goes to the multisine source when it fits in its 32 lines, else to the
+    random one (128), which makes the random-phase signals (band-limited random, ISO 8608
+    road) of any size up to 128 lines. Anything else is an AssemblyError saying what
+    the source FMUs cannot make.
+    """
+    from .. import excitation as ex
+    what = type(signal).__name__
+    env: dict = {}
+    sig = signal
+    while isinstance(sig, (ex.Slot, ex.Tabulated)):
+        sig = sig.target if isinstance(sig, ex.Slot) else sig.signal
+    if isinstance(sig, ex.Repeated):
+        env["period"], sig = float(sig.period), sig.signal
+    while isinstance(sig, ex.Tabulated):
+        sig = sig.signal
+    if isinstance(sig, ex.Faded):
+        if sig.t_on != 0.0:
+            raise AssemblyError(f"the base-motion source FMUs fade in from time 0 only, not "
+                                f"from t_on = {sig.t_on:g} s ({what})")
+        env["fade_in"] = float(sig.fade_in)
+        if sig.t_off is not None:
+            env["t_off"], env["fade_out"] = float(sig.t_off), float(sig.fade_out)
+        sig = sig.signal
+    while isinstance(sig, ex.Tabulated):
+        sig = sig.signal
+    if isinstance(sig, ex.Shifted):
+        env["delay"], sig = float(sig.delay), sig.signal
+    if isinstance(sig, ex.Sine):
+        return "sine", {"amplitude": float(sig.amplitude), "frequency": float(sig.frequency_hz),
+                        "phase": float(sig.phase), "offset": 0.0, **env}
+    if isinstance(sig, (ex.LogChirp, ex.LinearChirp)):
+        kind = "logChirp" if isinstance(sig, ex.LogChirp) else "linearChirp"
+        return kind, {"f0": float(sig.f0), "f1": float(sig.f1), "duration": float(sig.duration),
+                      "amplitude": float(sig.amplitude), "phase": float(sig.phase), **env}
+    if isinstance(sig, ex.Pulse):
+        if sig.kind != "displacement":
+            raise AssemblyError("the pulse source FMU makes a displacement pulse only, not a "
+                                f"{sig.kind} pulse")
+        return "pulse", {"amplitude": float(sig.amplitude),
+                         "contact_time": float(sig.contact_time), "start": float(sig.start),
+                         **env}
+    if all(hasattr(sig, a) for a in ("frequencies_hz", "amplitudes", "phases")):
+        f = np.asarray(sig.frequencies_hz, float)
+        amp = np.asarray(sig.amplitudes, float)
+        ph = np.asarray(sig.phases, float)
+        random = isinstance(sig, (ex.BandLimitedRandom, ex.ISO8608Road))
+        kind = next((k for k, n in SOURCE_LINES.items() if f.size <= n
+                     and not (random and k == "multisine")), None)
+        if kind is None:
+            raise AssemblyError(
+                f"{type(sig).__name__} has {f.size} lines; the base-motion source FMUs take "
+                f"at most {max(SOURCE_LINES.values())} (BaseRandom): use fewer lines (the "
+                "random method: a smaller decade_bands) or assembly='stitched-external'")
+        p = {}
+        for k in range(SOURCE_LINES[kind]):
+            on = k < f.size
+            p[f"f{k + 1}"] = float(f[k]) if on else 0.0
+            p[f"A{k + 1}"] = float(amp[k]) if on else 0.0
+            p[f"phi{k + 1}"] = float(ph[k]) if on else 0.0
+        return kind, {**p, **env}
+    raise AssemblyError(f"no base-motion source FMU makes {what} "
+                        f"({type(sig).__name__} inside); use assembly='stitched-external'")
+
+
+#: the envelope parameters every source FMU has, at their neutral values (set on every
+#: reuse of an instance, so one signal's fade does not stay for the next)
+SOURCE_ENVELOPE = {"offset": 0.0, "fade_in": 0.0, "t_off": -1.0, "fade_out": 0.0,
+                   "delay": 0.0, "period": 0.0}
 
 
 def quarter_car(mount: str, assembly: str = "stitched", params: Mapping[str, float] | None = None,
                 fmu_dir: str | os.PathLike | None = "fmus", base=None) -> Assembly:
     """The quarter car (base -> mount -> body) as an assembly.
 
-    * ``"stitched"``: BaseExcitation -> mount -> Body, three FMUs; `base` must be a
-      `Sine` (or None for the FMU's defaults) and sets the BaseExcitation parameters.
+    * ``"stitched"``: base-motion source -> mount -> Body, three FMUs; `base` is a harness
+      signal (`base_source`: the catalogue's source FMU of that signal and its
+      parameters), or None for the BaseExcitation sine at its defaults.
     * ``"stitched-external"``: mount + Body, the base motion an ExternalInput on
       ``mount.s_a`` (``v_a`` follows from the signal's derivative).
     * ``"monolithic"``: the QuarterCar FMU, ExternalInput on ``car.s_base``.
@@ -475,7 +549,15 @@ def quarter_car(mount: str, assembly: str = "stitched", params: Mapping[str, flo
     body_links = [Connection("body.s", "mount.s_b"), Connection("body.v", "mount.v_b"),
                   Connection("mount.f_b", "body.f")]
     if assembly == "stitched":
-        base_c = Component("base", fmus["baseExcitation"], _sine_parameters(base))
+        if base is None:
+            base_c = Component("base", fmus["baseExcitation"], {})
+        else:
+            kind, base_p = base_source(base)
+            try:
+                ident = m.catalogue.source(kind)
+            except mounts.CatalogueError as exc:
+                raise AssemblyError(str(exc)) from None
+            base_c = Component("base", d / f"{ident}.fmu", {**SOURCE_ENVELOPE, **base_p})
         return Assembly([base_c, mount_c, body_c],
                         [Connection("base.s", "mount.s_a"), Connection("base.v", "mount.v_a")]
                         + body_links)

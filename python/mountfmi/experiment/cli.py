@@ -40,8 +40,9 @@ def register_cli(subparsers) -> None:
     p.add_argument("--assembly", default="monolithic", choices=ASSEMBLIES,
                    metavar="|".join(ASSEMBLIES),
                    help="which FMUs make the quarter car: monolithic (the mount's QuarterCar "
-                        "FMU, default), stitched (BaseExcitation -> force element -> Body, "
-                        "sine methods: stepped-sine, linearize) or stitched-external (force "
+                        "FMU, default), stitched (a base-motion source FMU -> force element -> "
+                        "Body, every method: the catalogue's source of each method's "
+                        "signal) or stitched-external (force "
                         "element + Body, the base motion from the harness). "
                         "Example: --assembly stitched")
     p.add_argument("--method", default="multisine", choices=METHODS, metavar="|".join(METHODS),

@@ -325,8 +325,10 @@ class _MasterEngine:
     """The stitched (or monolithic) assembly run by mountfmi.cosim's Master.
 
     One Master for the whole experiment: between runs it is reset, the base signal is
-    swapped (stitched-external, monolithic) or the BaseExcitation FMU's sine parameters
-    changed (stitched), and the communication step set for the next run.
+    swapped (stitched-external, monolithic) or the source FMU's parameters set to the
+    next signal (stitched: cosim.assembly.base_source finds the catalogue's source FMU
+    for each signal; a master is rebuilt only when the next signal needs another FMU),
+    and the communication step set for the next run.
     """
 
     engine = "master"
@@ -344,6 +346,7 @@ class _MasterEngine:
         self.options = dict(master_options)
         self.options.setdefault("extrapolation", "max")
         self.master = None
+        self._source = None      # signal of the stitched assembly's source FMU
         self.slot = ex.Slot()
         self.steps = 0
         self.masters_built = 0
@@ -361,19 +364,23 @@ class _MasterEngine:
         opts = dict(self.options)
         opts["step"] = h
         opts.setdefault("fmu_tolerance", self.tolerance)
+        self.close()
         self.master = self._master_mod.Master(asm, **opts)
         self.masters_built += 1
 
     def start(self, signal, h):
-        if self.assembly == "stitched" and not isinstance(signal, ex.Sine):
-            raise ValueError("the stitched assembly's BaseExcitation FMU makes sines only")
         self.slot.target = signal
-        if self.master is None:
+        source = None
+        if self.assembly == "stitched":   # the catalogue's source FMU of this signal
+            kind, values = self._asm_mod.base_source(signal)
+            source = kind
+            values = {**self._asm_mod.SOURCE_ENVELOPE, **values}
+        if self.master is None or source != self._source:
             self._build(signal, h)
+            self._source = source
         else:
             m = self.master
-            m.reset({"base.amplitude": signal.amplitude, "base.frequency": signal.frequency_hz,
-                     "base.phase": signal.phase} if self.assembly == "stitched" else None)
+            m.reset({f"base.{k}": v for k, v in values.items()} if source else None)
             if m.step != h:
                 m.step = float(h)
                 if hasattr(m, "_inv_h"):     # cached 1/h of the master's interpolation

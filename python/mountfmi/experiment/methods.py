@@ -1,8 +1,7 @@
 """The methods: each turns an engine and the requested frequencies into T.
 
     linearize     exact T from the FMUs' directional derivatives (no time simulation)
-    stepped-sine  one sine per frequency (faded in, except on the stitched assembly
-                  whose BaseExcitation FMU starts a plain sine), settling judged from
+    stepped-sine  one sine per frequency (faded in), settling judged from
                   the data (estimate.steady_state_reached on the output less its
                   one-period moving average, so the slow start-up transient of the
                   mount's own modes does not hide a settled high-frequency response),
@@ -88,17 +87,13 @@ def _detrended_phasor(t, y, f, degree):
 def _method_stepped_sine(eng, freqs, o, info):
     out = np.empty(freqs.size, complex)
     settle = []
-    fade_ok = not (eng.engine == "master" and eng.assembly == "stitched")
     for i, f in enumerate(freqs):
         h_cap = o["h_max"] if eng.engine != "master" else 1.0 / _fs(eng, o, f)
         n_pp = max(int(o["spp"]), int(math.ceil(1.0 / (f * h_cap))))
         h = 1.0 / (f * n_pp)
         sine = ex.Sine(o["amplitude"], f)
-        if fade_ok:
-            t_fade = min(o["fade_periods"] / f, o["fade_max"])
-            sig = ex.Faded(sine, t_fade)
-        else:   # the BaseExcitation FMU makes a plain sine from t = 0
-            t_fade, sig = 0.0, sine
+        t_fade = min(o["fade_periods"] / f, o["fade_max"])
+        sig = ex.Faded(sine, t_fade)
         sess = eng.start(sig, h)
         nchk = (o["check_periods"] + 1) * n_pp
         first = int(math.ceil(t_fade / h)) + max(nchk + n_pp, o["fit_periods"] * n_pp)
@@ -127,8 +122,7 @@ def _method_stepped_sine(eng, freqs, o, info):
     unsettled = [f for f, _, ok in settle if not ok]
     info["run_length_s"] = [s for _, s, _ in settle]
     info["longest_run_s"] = max(s for _, s, _ in settle)
-    info["fade_in"] = ("C^3 smoothstep over min(fade_periods periods, fade_max s)" if fade_ok
-                       else "none (the BaseExcitation FMU starts a plain sine at t = 0)")
+    info["fade_in"] = "C^3 smoothstep over min(fade_periods periods, fade_max s)"
     info["fit"] = (f"least squares over the last {o['fit_periods']} periods: sine + "
                    f"polynomial trend of degree {o['trend_degree']}, input and output")
     if unsettled:

@@ -18,6 +18,9 @@ from .. import mounts
 from .request import ASSEMBLIES, METHODS, check_fmi, fmu_folder, validate_params
 from .result import TransmissibilityResult
 
+#: decade_bands of the random method on the stitched assembly (see below)
+STITCHED_RANDOM_BANDS = 1.5
+
 
 def transmissibility(mount: str, freq_hz, params: Optional[dict] = None,
                      method: str = "multisine", assembly: str = "monolithic",
@@ -93,11 +96,10 @@ def transmissibility(mount: str, freq_hz, params: Optional[dict] = None,
     if o["window"] not in ("none", "force", "exponential", "force+exponential"):
         raise ValueError(f"option window {o['window']!r}: use none, force, exponential or "
                          "force+exponential")
-    if assembly == "stitched" and method not in ("linearize", "stepped-sine"):
-        raise ValueError(f"method {method!r} needs a base signal the stitched assembly's "
-                         "BaseExcitation FMU cannot make (it makes a sine only): use "
-                         "assembly='stitched-external' (mount + body FMUs, base signal from "
-                         "the master) or method 'stepped-sine'")
+    if assembly == "stitched" and method == "random" and "decade_bands" not in options:
+        # the random source FMU takes 128 lines: narrower Welch bands (1.5:1, ~110 lines
+        # each at the default resolution) instead of decades
+        o["decade_bands"] = STITCHED_RANDOM_BANDS
     if o["substeps"] is not None and (not isinstance(o["substeps"], (int, np.integer))
                                       or isinstance(o["substeps"], bool)
                                       or o["substeps"] < 1):

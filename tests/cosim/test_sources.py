@@ -1,0 +1,155 @@
+"""The base-motion source FMUs make the harness's own signals.
+
+Each source of the catalogue (``__MountFMI(role="baseExcitation", signal=...)``) is
+evaluated through its FMI 2 Model Exchange interface (no states: setTime, getReal) and
+compared with the harness signal it stands for (mountfmi.excitation, through
+cosim.assembly.base_source): s, v, a to 1e-12 of each quantity's peak; v and a against
+central differences of the FMU's own s and v (v = der(s) exactly, as the mounts need);
+the Co-Simulation interface gives the same values after doStep; the ISO 8608 road made
+by the random source has the displacement PSD of its class.
+"""
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from mountfmi import excitation as ex
+from mountfmi import fmu as F
+from mountfmi import mounts
+from mountfmi.cosim.assembly import SOURCE_ENVELOPE, SOURCE_LINES, AssemblyError, base_source
+from mountfmi.export.catalogue import SIGNALS
+
+FMUS = Path(__file__).resolve().parents[2] / "fmus"
+
+#: one harness signal per source, with the wrappers the methods use
+SIGNALS_BY_SOURCE = {
+    "sine": ex.Faded(ex.Sine(1e-3, 3.3, 0.4), 2.0),
+    "multisine": ex.Faded(ex.Tabulated(ex.Multisine(7.0, (3, 5, 8, 13, 21, 34), 1e-3),
+                                       7.0 / 700), 3.0),
+    "random": ex.Faded(ex.BandLimitedRandom(1e-3, 1.0, 10.0, df=0.1, seed=3), 2.5),
+    "logChirp": ex.Repeated(ex.Faded(ex.Shifted(ex.LogChirp(0.5, 20.0, 8.0, 1e-3), 1.0), 1.0,
+                                     t_on=0.0, t_off=9.0, fade_out=1.0), 12.0),
+    "linearChirp": ex.Repeated(ex.Faded(ex.Shifted(ex.LinearChirp(0.5, 20.0, 8.0, 1e-3, 0.3),
+                                                   1.0), 1.0, t_on=0.0, t_off=9.0,
+                                        fade_out=1.0), 12.0),
+    "pulse": ex.Pulse(1e-3, 0.01, start=0.1),
+}
+#: highest frequency in each signal above [Hz] (the pulse: its cos(4 pi u / tau) term)
+W_MAX_HZ = {"sine": 3.3, "multisine": 3.0, "random": 10.0, "logChirp": 20.0,
+            "linearChirp": 20.0, "pulse": 2.0 / 0.01}
+TIMES = {"pulse": np.linspace(0.0, 0.3, 3001)}
+DEFAULT_TIMES = np.linspace(0.0, 30.0, 3001)
+
+
+def _me(ident, values):
+    lf = F.open_fmu(FMUS / f"{ident}.fmu", "me")
+    inst = F.instantiate(lf, "me", "source")
+    F.initialize(inst, lf, values)
+    inst.enterContinuousTimeMode()
+    return lf, inst
+
+
+def _evaluate(signal, t):
+    """(s, v, a) of the source FMU that makes `signal`, at the times t."""
+    kind, values = base_source(signal)
+    lf, inst = _me(mounts.catalogue(FMUS).source(kind), {**SOURCE_ENVELOPE, **values})
+    vr = [lf.vr[n] for n in ("s", "v", "a")]
+    out = np.empty((3, t.size))
+    try:
+        for i, ti in enumerate(t):
+            inst.setTime(float(ti))
+            out[:, i] = inst.getReal(vr)
+    finally:
+        inst.terminate()
+        inst.freeInstance()
+    return out
+
+
+def test_every_signal_has_a_source_in_the_catalogue():
+    cat = mounts.catalogue(FMUS)
+    assert tuple(cat.sources) == SIGNALS
+    assert cat.roles["baseExcitation"] == cat.source("sine") == "BaseExcitation"
+    for kind in SIGNALS:
+        md = F.open_fmu(FMUS / f"{cat.source(kind)}.fmu", "me").md
+        outs = {v.name for v in md.modelVariables if v.causality == "output"}
+        assert outs == {"s", "v", "a"}
+        assert not [v for v in md.modelVariables if v.causality == "input"]
+    assert set(SIGNALS_BY_SOURCE) == set(SIGNALS)
+
+
+@pytest.mark.parametrize("kind", SIGNALS)
+def test_source_fmu_is_the_harness_signal(kind):
+    sig = SIGNALS_BY_SOURCE[kind]
+    assert base_source(sig)[0] == kind
+    t = TIMES.get(kind, DEFAULT_TIMES)
+    got = _evaluate(sig, t)
+    want = sig.derivatives(t, 2)
+    err = np.max(np.abs(got - want), axis=1) / np.max(np.abs(want), axis=1)
+    assert np.all(err <= 1e-12), f"{kind}: s, v, a relative errors {err}"
+
+
+@pytest.mark.parametrize("kind", SIGNALS)
+def test_velocity_and_acceleration_are_derivatives_of_position(kind):
+    """Central differences of the FMU's own s and v, step d = 1e-3 / w_max (w_max the
+    signal's highest angular frequency): truncation (w d)^2 / 6 < 2e-7, round-off
+    ~ eps / (w d) ~ 1e-13, so 1e-6 of the peak."""
+    sig = SIGNALS_BY_SOURCE[kind]
+    t = TIMES.get(kind, DEFAULT_TIMES)[1:-1:7]
+    d = 1e-3 / (2 * np.pi * W_MAX_HZ[kind])
+    lo, mid, hi = (_evaluate(sig, t + k * d) for k in (-1, 0, 1))
+    for n, name in ((1, "v"), (2, "a")):
+        fd = (hi[n - 1] - lo[n - 1]) / (2 * d)
+        scale = np.max(np.abs(mid[n]))
+        err = np.max(np.abs(fd - mid[n])) / scale
+        assert err < 1e-6, f"{kind}: {name} vs central difference of the FMU's s: {err:.1e}"
+
+
+def test_co_simulation_interface_gives_the_same_values():
+    sig = SIGNALS_BY_SOURCE["logChirp"]
+    kind, values = base_source(sig)
+    lf = F.open_fmu(FMUS / f"{mounts.catalogue(FMUS).source(kind)}.fmu", "cs")
+    inst = F.instantiate(lf, "cs", "source")
+    F.initialize(inst, lf, {**SOURCE_ENVELOPE, **values})
+    vr = [lf.vr[n] for n in ("s", "v", "a")]
+    h, got = 0.01, []
+    try:
+        for k in range(1500):
+            inst.doStep(k * h, h)
+            got.append(inst.getReal(vr))
+    finally:
+        inst.terminate()
+        inst.freeInstance()
+    t = (np.arange(1500) + 1) * h
+    want = sig.derivatives(t, 2)
+    err = np.max(np.abs(np.array(got).T - want), axis=1) / np.max(np.abs(want), axis=1)
+    assert np.all(err <= 1e-12), err
+
+
+def test_iso8608_road_has_the_psd_of_its_class():
+    """One period of the road (126 lines, class C at 20 m/s) from the random source FMU:
+    the periodogram on the road's own line grid is Gd(f / v) / v to 1e-9."""
+    road = ex.ISO8608Road("C", 20.0, n_min=0.05, n_max=0.3, dn=0.002, seed=11)
+    assert road.frequencies_hz.size <= SOURCE_LINES["random"]
+    period = road.period
+    n = 4096
+    t = np.arange(n) * period / n
+    s = _evaluate(road, t)[0]
+    X = np.fft.rfft(s) / n
+    df = 1.0 / period
+    k = np.rint(road.frequencies_hz / df).astype(int)
+    psd = 2 * np.abs(X[k]) ** 2 / df              # one-sided [m^2/Hz]
+    np.testing.assert_allclose(psd, road.psd_time(road.frequencies_hz), rtol=1e-9)
+    off = np.setdiff1d(np.arange(1, n // 2), k)
+    assert np.max(np.abs(X[off])) < 1e-12 * np.max(np.abs(X[k]))
+    # and the class formula itself: Gd(n0) = 16e-6 * 4^2 m^3 for class C
+    assert road.psd_formula(0.1) == pytest.approx(256e-6)
+
+
+def test_too_many_lines_is_a_clear_error():
+    big = ex.BandLimitedRandom(1e-3, 1.0, 100.0, df=0.1)
+    with pytest.raises(AssemblyError, match="at most 128.*stitched-external"):
+        base_source(big)
+    with pytest.raises(AssemblyError, match="velocity pulse"):
+        base_source(ex.Pulse(1e-3, 0.01, kind="velocity"))
+    with pytest.raises(AssemblyError, match="t_on"):
+        base_source(ex.Faded(ex.Sine(1e-3, 1.0), 1.0, t_on=0.5))
