@@ -125,6 +125,33 @@ def test_co_simulation_interface_gives_the_same_values():
     assert np.all(err <= 1e-12), err
 
 
+@pytest.mark.parametrize("kind", ["multisine", "logChirp", "pulse"])
+def test_output_derivatives_are_exact(kind):
+    """fmi2GetRealOutputDerivatives of s and v (what the master interpolates the mount's
+    inputs with) are v and a of the harness signal to 1e-10 of the peak: the exporter's
+    explicit time derivative, not a finite difference (which was 8e-4 late in a run)."""
+    sig = SIGNALS_BY_SOURCE[kind]
+    t_end = 0.3 if kind == "pulse" else 30.0
+    kind_, values = base_source(sig)
+    lf = F.open_fmu(FMUS / f"{mounts.catalogue(FMUS).source(kind_)}.fmu", "cs")
+    inst = F.instantiate(lf, "cs", "source")
+    F.initialize(inst, lf, {**SOURCE_ENVELOPE, **values})
+    vr = [lf.vr["s"], lf.vr["v"]]
+    n, got = 600, []
+    h = t_end / n
+    try:
+        for k in range(n):
+            inst.doStep(k * h, h)
+            got.append(inst.getRealOutputDerivatives(vr, [1, 1]))
+    finally:
+        inst.terminate()
+        inst.freeInstance()
+    t = (np.arange(n) + 1) * h
+    want = sig.derivatives(t, 2)[1:]
+    err = np.max(np.abs(np.array(got).T - want), axis=1) / np.max(np.abs(want), axis=1)
+    assert np.all(err <= 1e-10), err
+
+
 def test_iso8608_road_has_the_psd_of_its_class():
     """One period of the road (126 lines, class C at 20 m/s) from the random source FMU:
     the periodogram on the road's own line grid is Gd(f / v) / v to 1e-9."""

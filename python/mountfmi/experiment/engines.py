@@ -416,7 +416,7 @@ class _MasterSession:
         skip = 1 if self._t else 0   # the first row repeats the current point
         t_new = np.asarray(res.t[skip:], float)
         y_new = np.asarray(res.values["body.s"][skip:], float)
-        if "base.s" in res.values:   # the BaseExcitation FMU's own output
+        if "base.s" in res.values:   # the source FMU's own output
             u_new = np.asarray(res.values["base.s"][skip:], float)
             self._u.append(u_new)
         else:

@@ -348,13 +348,21 @@ mf_status mf_get_output_derivatives(mf_instance *inst, const char *fn, const uns
     }
     if (mf_update_jacobian(inst, fn) != MF_OK) return MF_ERROR;
     /* dy/dt = Jyx xdot + Jyu udot + dy/dt|explicit.  The Jacobian does not contain the
-       explicit time dependence (sources inside the model), so that term is a central
-       difference in t alone; it is exactly 0 for models without explicit time. */
-    dt = mf_cbrt(DBL_EPSILON) * (fabs(t) > 1.0 ? fabs(t) : 1.0);
-    if (m->eval(inst->p, t + dt, inst->x, inst->u, NULL, yp, NULL) != 0 ||
-        m->eval(inst->p, t - dt, inst->x, inst->u, NULL, ym, NULL) != 0 ||
-        !all_finite(yp, m->ny) || !all_finite(ym, m->ny))
-        return eval_failed(inst, fn, "output time derivative", t);
+       explicit time dependence (sources inside the model): the model's dydt gives it
+       exactly (0 for models without explicit time); a model without dydt gets a central
+       difference in t (yp - ym over 2 dt, and ym = 0, dt = 1/2 below when dydt exists). */
+    if (m->dydt) {
+        if (m->dydt(inst->p, t, inst->x, inst->u, yp) != 0 || !all_finite(yp, m->ny))
+            return eval_failed(inst, fn, "output time derivative", t);
+        for (j = 0; j < m->ny; j++) ym[j] = 0.0;
+        dt = 0.5;
+    } else {
+        dt = mf_cbrt(DBL_EPSILON) * (fabs(t) > 1.0 ? fabs(t) : 1.0);
+        if (m->eval(inst->p, t + dt, inst->x, inst->u, NULL, yp, NULL) != 0 ||
+            m->eval(inst->p, t - dt, inst->x, inst->u, NULL, ym, NULL) != 0 ||
+            !all_finite(yp, m->ny) || !all_finite(ym, m->ny))
+            return eval_failed(inst, fn, "output time derivative", t);
+    }
     for (i = 0; i < nvr; i++) {
         int row = m->nx + m->vars[vr[i]].index;
         double s = (yp[m->vars[vr[i]].index] - ym[m->vars[vr[i]].index]) / (2.0 * dt);

@@ -65,6 +65,12 @@ typedef struct {
 
     /* Default experiment (from the Modelica `experiment` annotation). */
     double default_start_time, default_stop_time, default_tolerance, default_step;
+
+    /* Explicit time dependence of the outputs, dy/dt at fixed x and u (ny values; zeros
+       for models without `time` in their outputs): the exact term of the output
+       derivatives.  May be NULL (hand-written models): the runtime then takes a central
+       difference in t.  Returns 0 on success. */
+    int (*dydt)(const double *p, double t, const double *x, const double *u, double *dy);
 } mf_model;
 
 extern const mf_model MF_MODEL;
