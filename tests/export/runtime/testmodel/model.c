@@ -85,4 +85,5 @@ const mf_model MF_MODEL = {
     2, check, check_messages,
     start,
     0.0, 10.0, 1e-8, 0.01,
+    0,                     /* no dydt (NULL): the runtime differences in time */
 };

@@ -43,4 +43,5 @@ const mf_model MF_MODEL = {
     0, NULL, NULL,
     start,
     0.0, 1.0, 0.0, 0.01,   /* default_tolerance 0 -> runtime fallback 1e-8 */
+    0,                     /* no dydt (NULL): the runtime differences in time */
 };
