@@ -92,6 +92,13 @@ def test_bench_quick_writes_all_sections(tmp_path):
     assert med["naive_extrapolated_s"] == pytest.approx(
         med["naive_s_per_point"] * curve["points"])
     assert "extrapolated" in curve["naive_extrapolated"]
+    # the stitched 3-FMU multisine (base from the multisine source FMU), measured in the
+    # same run beside the stitched-external one, within the stitched tolerance
+    for key in ("stitched_multisine", "stitched_external_multisine"):
+        assert med[f"{key}_max_magnitude_error"] <= tol["magnitude"], key
+        assert med[f"{key}_max_phase_error_deg"] <= tol["phase_deg"], key
+        assert med[f"{key}_speedup"] == pytest.approx(
+            med["naive_extrapolated_s"] / med[f"{key}_s"])
     diag = curve["diagnostics"]
     assert diag["frequencies"] == curve["points"]
     assert diag["master_pieces"] >= diag["frequencies"]      # a run per frequency, continued
@@ -112,6 +119,7 @@ def test_bench_quick_writes_all_sections(tmp_path):
     assert len(goals) == len(bench.GOALS)
     assert all(g["status"] in ("pass", "miss", "n/a") for g in goals.values())
     assert goals[("curve", "fast_max_magnitude_error")]["status"] == "pass"
+    assert goals[("curve", "stitched_multisine_max_magnitude_error")]["status"] == "pass"
     assert goals[("exporter", "build_s")]["status"] == "n/a"     # quick: model subset
     # the table went to stdout, with the goals and the extrapolation note
     assert "== goals" in r.stdout and "extrapolated per point" in r.stdout
