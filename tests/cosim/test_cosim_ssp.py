@@ -77,6 +77,22 @@ def test_fmpy_ssp_agrees_with_jacobi_master(tmp_path):
         assert np.max(np.abs(ref[name][:n] - r[name][1:n + 1])) < 1e-10 * scale, name
 
 
+def test_fmpy_ssp_runs_a_chirp_road_from_its_source_fmu(tmp_path):
+    """The road as an FMU too: fmpy's SSP runner drives the stitched car with the log
+    chirp of BaseLogChirp.fmu, whose s is the harness's own chirp."""
+    from mountfmi.excitation import Faded, LogChirp
+    sig = Faded(LogChirp(0.5, 5.0, 2.0, 0.01), 0.3)
+    a = quarter_car("series", "stitched", fmu_dir=FMUS, base=sig)
+    path = write_ssp(a, tmp_path / "qc.ssp")
+    with zipfile.ZipFile(path) as z:
+        assert "resources/BaseLogChirp.fmu" in z.namelist()
+    h, stop = 1e-3, 2.0
+    ref = simulate_ssp(str(path), stop_time=stop, step_size=h, parameter_set=parameter_set(path))
+    t = ref["time"] + h        # fmpy holds the values after each step at its start time
+    np.testing.assert_allclose(ref["base.s"], sig.s(t), rtol=0, atol=1e-12 * 0.01)
+    assert np.max(np.abs(ref["body.s"])) > 1e-3     # the body moves with the road
+
+
 def test_invalid_ssd_is_rejected(tmp_path):
     a = quarter_car("parallel", "stitched", fmu_dir=FMUS)
     good = write_ssp(a, tmp_path / "good.ssp")

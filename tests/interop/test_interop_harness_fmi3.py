@@ -94,3 +94,12 @@ def test_stitched_fmi3_meets_the_stitched_tolerance(assembly):
     res = E.transmissibility("series", f, method="stepped-sine", assembly=assembly, fmi=3)
     assert res.info["fmi"] == 3
     assert res.max_magnitude_error <= 5e-3 and res.max_phase_error_deg <= 0.5
+
+
+def test_stitched_fmi3_multisine_from_the_fmi3_source():
+    """The FMI 3 stitched car takes its multisine from fmus/fmi3/BaseMultisine.fmu
+    (measured on 24 points: 3.4e-3 / 0.16 deg)."""
+    f = np.geomspace(0.1, 100.0, 24)
+    res = E.transmissibility("series", f, method="multisine", assembly="stitched", fmi=3)
+    assert res.info["fmi"] == 3
+    assert res.max_magnitude_error <= 5e-3 and res.max_phase_error_deg <= 0.5
