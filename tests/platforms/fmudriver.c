@@ -48,7 +48,7 @@
 #include "fmi2FunctionTypes.h"
 #include "fmi3FunctionTypes.h"
 
-#define MAXV 64      /* variables per group */
+#define MAXV 512     /* variables per group (BaseRandom: 390 parameters) */
 #define MAXJAC 16    /* Jacobian points */
 #define MAXREPLAY 64 /* replayed steps */
 
