@@ -60,6 +60,17 @@ def test_run_multisine_with_plot(tmp_path, capsys):
     assert pct < 0.1
 
 
+@pytest.mark.parametrize("method", ["multisine", "chirp"])
+def test_run_stitched_takes_every_method(tmp_path, capsys, method):
+    out = tmp_path / "s.csv"
+    rc, stdout, err = run(["--mount", "series", "--assembly", "stitched", "--method", method,
+                           "--freq", "0.5:20:6:log", "--out", str(out)], capsys)
+    assert rc == 0, err
+    _, rows = read_csv(out)
+    assert len(rows) == 6
+    assert max(abs(float(r[1]) / float(r[4]) - 1) for r in rows) < 5e-3
+
+
 def test_run_random_has_coherence(tmp_path, capsys):
     out = tmp_path / "r.csv"
     rc, _, err = run(["--mount", "typeI", "--method", "random", "--freq", "2:20:6:log",
@@ -78,8 +89,9 @@ def test_run_random_has_coherence(tmp_path, capsys):
     (["--mount", "parallel", "--set", "M=-250"], ["M", "> 0"]),
     (["--mount", "parallel", "--set", "M"], ["NAME=VALUE"]),
     (["--mount", "parallel", "--method", "hammer"], ["--method"]),
-    (["--mount", "parallel", "--assembly", "stitched", "--method", "multisine"],
-     ["stitched-external"]),
+    # a random base of 3803 lines on a dense grid: more than the random source FMU takes
+    (["--mount", "parallel", "--assembly", "stitched", "--method", "random", "--freq",
+      "1:1.5:400:log"], ["at most 128", "stitched-external"]),
     (["--mount", "parallel", "--fmu-dir", "/nonexistent/fmus"], ["--fmu-dir"]),
 ])
 def test_run_errors_exit_2_with_one_line_and_no_csv(tmp_path, capsys, argv, words):
