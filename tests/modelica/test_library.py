@@ -51,7 +51,8 @@ FMU_SPECS = {
     "Body": dict(params={**M_PARAM}, inputs=["f"], outputs=["s", "v", "a"], inder={}),
     "BaseExcitation": dict(
         params={"amplitude": (0.01, "m"), "frequency": (1.0, "Hz"), "phase": (0.0, "rad"),
-                "offset": (0.0, "m")},
+                "offset": (0.0, "m"), "fade_in": (0.0, "s"), "t_off": (-1.0, "s"),
+                "fade_out": (0.0, "s"), "delay": (0.0, "s"), "period": (0.0, "s")},
         inputs=[], outputs=["s", "v", "a"], inder={}),
     "QuarterCarParallel": dict(params={**M_PARAM, **MOUNT_PARAMS}, **CAR_IO),
     "QuarterCarSeries": dict(params={**M_PARAM, **MOUNT_PARAMS}, **CAR_IO),
@@ -228,7 +229,8 @@ def test_fmu_interface(fmu):
 
 
 
-@pytest.mark.parametrize("fmu", sorted(FMU_SPECS))
+# (BaseExcitation has no components: it uses its parameters in its own equations)
+@pytest.mark.parametrize("fmu", sorted(set(FMU_SPECS) - {"BaseExcitation"}))
 def test_fmu_parameters_reach_the_components(fmu):
     """Modifiers like mount(K=K) bind the inner parameter to the top-level one (the pymoca
     scoping bug would make it refer to itself); check it for every top-level parameter."""
@@ -296,10 +298,14 @@ LOCAL_BALANCE = [n for n in ALL_CLASSES
 
 
 @pytest.mark.parametrize("name", LOCAL_BALANCE)
-def test_class_is_locally_balanced(name):
+def test_class_is_locally_balanced(tree, name):
     """Modelica's balance rule: local equations = unknowns - flow variables of the
     top-level connectors (the connection supplies the rest). pymoca adds `c.f = 0` for an
-    unconnected top-level connector c; those are not local equations."""
+    unconnected top-level connector c; those are not local equations. A partial class
+    (Sources.PartialBaseMotion: the extending class sets the signal) is balanced only
+    in its extensions, which are checked."""
+    if getattr(frontend.find_class(tree, name), "partial", False):
+        pytest.skip(f"{name} is partial")
     m = flat(name)
     flows = _top_flows(m)
     generated = sum(1 for t in m.equation_text if t in {f"{c}.f = 0" for c in flows})
@@ -478,25 +484,46 @@ def test_body_fmu():
         assert Z["s"] == pytest.approx(100.0 / 250.0 / (1j * w) ** 2, rel=1e-12)
 
 
-def test_base_excitation_is_an_exact_sine():
-    m = flat("MountFMI.FMUs.BaseExcitation")
-    assert not m.derivatives, "the base excitation must add no states"
+def _solve_explicit(m, values, t):
+    """The unknowns of a class without states at time t: Newton on its flattened
+    equations (they are explicit assignments, nonlinear in earlier unknowns: the envelope
+    times the signal), from 1 for every unknown."""
     unknowns = m.of_kind("local", "output")
-    values = parameter_values(m, amplitude=0.02, frequency=3.0, phase=0.4, offset=-0.1)
     pvars = m.of_kind("parameter")
     z = ca.vertcat(*[v.sym for v in unknowns])
     r = ca.vertcat(*m.equations)
     fun = ca.Function("r", [ca.vertcat(*[v.sym for v in pvars]), m.time, z],
-                      [ca.jacobian(r, z), ca.substitute(r, z, ca.DM.zeros(z.shape[0]))])
+                      [ca.jacobian(r, z), r])
     pv = [values[v.name] for v in pvars]
-    idx = {v.name: i for i, v in enumerate(unknowns)}
-    for t in (0.0, 0.123, 1.7):
-        A, r0 = (np.array(x) for x in fun(pv, t, np.zeros(z.shape[0])))
-        sol = np.linalg.solve(A, -r0).ravel()
+    x = np.ones(z.shape[0])
+    for _ in range(60):
+        A, r0 = (np.array(q) for q in fun(pv, t, x))
+        step = np.linalg.lstsq(A, -r0.ravel(), rcond=None)[0]
+        x = x + step
+        if np.max(np.abs(step)) <= 1e-15 * max(1.0, np.max(np.abs(x))):
+            break
+    A, r0 = (np.array(q) for q in fun(pv, t, x))
+    assert np.max(np.abs(r0)) < 1e-14 and np.linalg.matrix_rank(A) == z.shape[0]
+    return {v.name: x[i] for i, v in enumerate(unknowns)}
+
+
+def test_base_excitation_is_an_exact_sine():
+    m = flat("MountFMI.FMUs.BaseExcitation")
+    assert not m.derivatives, "the base excitation must add no states"
+    values = parameter_values(m, amplitude=0.02, frequency=3.0, phase=0.4, offset=-0.1)
+    for t in (1e-3, 0.123, 1.7):     # (not t = 0: Newton's round-off in u = time
+        sol = _solve_explicit(m, values, t)     # would flip the envelope's u >= 0)
         w, ph = 2 * math.pi * 3.0, 0.4
-        assert sol[idx["s"]] == pytest.approx(-0.1 + 0.02 * math.sin(w * t + ph), abs=1e-15)
-        assert sol[idx["v"]] == pytest.approx(0.02 * w * math.cos(w * t + ph), rel=1e-12)
-        assert sol[idx["a"]] == pytest.approx(-0.02 * w**2 * math.sin(w * t + ph), rel=1e-12)
+        assert sol["s"] == pytest.approx(-0.1 + 0.02 * math.sin(w * t + ph), abs=1e-15)
+        assert sol["v"] == pytest.approx(0.02 * w * math.cos(w * t + ph), rel=1e-12)
+        assert sol["a"] == pytest.approx(-0.02 * w**2 * math.sin(w * t + ph), rel=1e-12)
+    # with a fade-in of 1 s the sine grows as the C^3 smoothstep x^4 (35 - 84x + 70x^2 - 20x^3)
+    faded = parameter_values(m, amplitude=0.02, frequency=3.0, phase=0.4, offset=0.0,
+                             fade_in=1.0)
+    t = 0.3
+    env = t**4 * (35 - 84 * t + 70 * t**2 - 20 * t**3)
+    assert _solve_explicit(m, faded, t)["s"] == pytest.approx(
+        env * 0.02 * math.sin(2 * math.pi * 3.0 * t + 0.4), rel=1e-12)
 
 
 def test_static_stiffness():
