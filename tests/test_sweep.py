@@ -90,6 +90,17 @@ def test_article_study_tasks():
     assert {t.assembly for t in tasks} == {sweep.DEFAULT_ASSEMBLY}
 
 
+def test_stitched_sweeps_ship_every_base_motion_source():
+    """A stitched multisine (or chirp, random...) sweep needs the source FMU of its
+    signal on the workers, not only the sine: every source of the catalogue."""
+    names = sweep.required_fmus("series", "stitched")
+    assert names[:2] == ["SeriesMount.fmu", "Body.fmu"]
+    assert set(names[2:]) == {"BaseExcitation.fmu", "BaseMultisine.fmu", "BaseRandom.fmu",
+                              "BaseLogChirp.fmu", "BaseLinearChirp.fmu", "BasePulse.fmu"}
+    assert sweep.required_fmus("series", "stitched-external") == names[:2]
+    assert sweep.required_fmus("series", "stitched", fmi=3) == ["fmi3/" + n for n in names]
+
+
 def test_task_key_is_stable():
     t = sweep.Task.make("typeII", {"Kd": 1600}, [1.0, 2.0, 3.0], "linearize", "monolithic")
     # pinned: changing the key scheme would orphan the journals of interrupted sweeps

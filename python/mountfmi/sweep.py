@@ -164,7 +164,8 @@ def _check_fmi(fmi) -> int:
 def required_fmus(mount: str, assembly: str, fmi: int = 2, fmu_dir=None) -> list[str]:
     """File names of the FMUs one experiment of `mount` in `assembly` opens, from the
     catalogue of `fmu_dir` (mountfmi.mounts): the quarter car for "monolithic"; force
-    element + body (+ base excitation for "stitched") otherwise.
+    element + body (+ the base-motion sources of the catalogue for "stitched": the
+    method picks one by its signal) otherwise.
     fmi=3: the same names under fmi3/ (relative to the FMU folder)."""
     if _check_fmi(fmi) == 3:
         return ["fmi3/" + n for n in required_fmus(mount, assembly, 2, fmu_dir)]
@@ -172,8 +173,9 @@ def required_fmus(mount: str, assembly: str, fmi: int = 2, fmu_dir=None) -> list
     if assembly == "monolithic":
         return [m.fmu("quarterCar") + ".fmu"]
     names = [m.fmu("forceElement") + ".fmu", m.fmu("body") + ".fmu"]
-    if assembly == "stitched":
-        names.append(m.fmu("baseExcitation") + ".fmu")
+    if assembly == "stitched":   # the base-motion source of every method's signal
+        for ident in dict.fromkeys([m.fmu("baseExcitation"), *m.catalogue.sources.values()]):
+            names.append(ident + ".fmu")
     return names
 
 
