@@ -340,7 +340,7 @@ def test_sweep_losing_the_dask_cluster_is_one_line_exit_2(lose, tmp_path):
 
 def test_exit_code_maps_each_kind_of_error_in_one_place():
     from mountfmi import cli as c, fmu, sweep
-    from mountfmi.cosim.master import CosimError
+    from mountfmi.cosim.master import CosimError, CosimInputError
     cases = [
         (c.UsageError("run: --freq: bad"), 2),
         (fmu.FMUError("X.fmu is a damaged zip archive"), 2),
@@ -350,6 +350,8 @@ def test_exit_code_maps_each_kind_of_error_in_one_place():
         (sweep.SweepBusyError("in use"), 2),
         (sweep.SweepClusterError("gone"), 2),
         (sweep.SweepError("3 of 3 tasks failed"), 1),
+        (sweep.SweepInputError("3 of 3 tasks failed: Unsuitable"), 2),
+        (CosimInputError("SeriesMount", "fmi2Instantiate", 0.0, "cannot load"), 2),
         (fmu.FMICallError("X.fmu: fmi2DoStep failed at t=1"), 1),
         (CosimError("body", "fmi2DoStep", 1.0, "error"), 1),
         (c.ComputationError("solver diverged"), 1),
@@ -363,3 +365,48 @@ def test_exit_code_maps_each_kind_of_error_in_one_place():
     assert "/data/out.csv" in c.exit_code(cases[2][0], "run")[1]
     assert c.exit_code(KeyError("oops"), "run")[1].endswith("(a bug: please report)")
     assert "(a bug" not in c.exit_code(sweep.SweepError("x"), "sweep")[1]
+
+
+def test_cosim_errors_cross_process_boundaries():
+    """A sweep's pool and Dask workers send a task's exception back pickled."""
+    import pickle
+    from mountfmi.cosim.master import CosimError, CosimInputError
+    for exc in (CosimError("body", "fmi2DoStep", 1.5, "diverged", 3),
+                CosimInputError("SeriesMount", "fmi2Instantiate", 0.0, "cannot load")):
+        back = pickle.loads(pickle.dumps(exc))
+        assert type(back) is type(exc) and str(back) == str(exc)
+        assert (back.component, back.call, back.time, back.status) == \
+            (exc.component, exc.call, exc.time, exc.status)
+
+
+def _broken_binary(raw: bytes) -> bytes:
+    """The zip intact, the Linux binary replaced by bytes that are no shared library."""
+    buf = io.BytesIO()
+    with zipfile.ZipFile(io.BytesIO(raw)) as zin, \
+            zipfile.ZipFile(buf, "w", zipfile.ZIP_DEFLATED) as zout:
+        for info in zin.infolist():
+            data = zin.read(info)
+            if info.filename.startswith("binaries/linux64/"):
+                data = b"\x7fELF not really" + bytes(4096)
+            zout.writestr(info, data)
+    return buf.getvalue()
+
+
+@pytest.mark.parametrize("assembly", ["monolithic", "stitched", "stitched-external"])
+def test_an_fmu_whose_binary_does_not_load_exits_2_in_every_assembly(assembly, tmp_path):
+    d = tmp_path / "fmus"
+    shutil.copytree(FMUS, d, ignore=shutil.ignore_patterns("fmi3"))
+    for n in ("SeriesMount.fmu", "QuarterCarSeries.fmu"):
+        (d / n).write_bytes(_broken_binary((FMUS / n).read_bytes()))
+    r = cli("run", "--mount", "series", "--assembly", assembly, "--method", "stepped-sine",
+            *FREQ, "--fmu-dir", d, "--out", tmp_path / "t.csv")
+    line = one_line(r, 2)
+    assert "SeriesMount" in line or "QuarterCarSeries" in line, line
+    assert not (tmp_path / "t.csv").exists()
+
+
+def test_a_sweep_whose_every_task_is_refused_for_its_input_exits_2(tmp_path):
+    """The chirp refuses a mount whose response outlasts its quiet tail (as under `run`)."""
+    r = cli("sweep", "--mount", "parallel", "--set", "C=10", "--method", "chirp",
+            "--freq", "0.5:5:5:log", "--jobs", "1", "--no-plots", "--out", tmp_path / "sw")
+    one_line(r, 2, "tasks failed", "Unsuitable")

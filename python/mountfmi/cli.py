@@ -148,7 +148,7 @@ def exit_code(exc: BaseException, verb: str = "mountfmi") -> tuple[int, str]:
     sweep = sys.modules.get("mountfmi.sweep")
     if sweep is not None and isinstance(exc, sweep.SweepError):
         if isinstance(exc, (sweep.SweepBusyError, sweep.SweepOutputError,
-                            sweep.SweepClusterError)):
+                            sweep.SweepClusterError, sweep.SweepInputError)):
             return 2, f"{verb}: {line}"
         return 1, f"{verb} failed: {line}"
     if isinstance(exc, fmu.FMICallError):

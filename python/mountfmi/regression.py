@@ -116,9 +116,9 @@ def simulate(fmu_path: Path, start_values: dict | None = None,
 
 
 def _atomic_csv(path: Path, data: np.ndarray) -> None:
-    tmp = path.with_suffix(path.suffix + ".tmp")
-    write_csv(str(tmp), data)
-    os.replace(tmp, path)
+    from .atomic import atomic_path   # a failure names `path`, not the temporary file
+    with atomic_path(path) as tmp:
+        write_csv(str(tmp), data)
 
 
 def write_references(fmu_dir: Path = FMU_DIR, ref_dir: Path = REFERENCE_DIR,
@@ -139,8 +139,10 @@ def write_references(fmu_dir: Path = FMU_DIR, ref_dir: Path = REFERENCE_DIR,
         _atomic_csv(ref_dir / f"{p.stem}_ref.csv", res)
         if sig is not None:
             _atomic_csv(ref_dir / f"{p.stem}_in.csv", sig)
-        (ref_dir / f"{p.stem}_ref.opt").write_text(
-            f"StartTime, 0.0\nStopTime, {STOP}\nStepSize, {STEP}\nRelTol, 1e-10\n")
+        from .atomic import atomic_path
+        with atomic_path(ref_dir / f"{p.stem}_ref.opt") as tmp:
+            Path(tmp).write_text(
+                f"StartTime, 0.0\nStopTime, {STOP}\nStepSize, {STEP}\nRelTol, 1e-10\n")
         written.append(ref_dir / f"{p.stem}_ref.csv")
     return written
 

@@ -90,7 +90,7 @@ from . import parameters
 from . import report
 
 __all__ = ["DEFAULT_METHOD", "DEFAULT_ASSEMBLY", "DEFAULT_FREQ", "Task", "SweepSpec",
-           "SweepResult", "SweepError", "SweepBusyError", "SweepOutputError", "SweepClusterError", "article_study", "run_sweep", "prepare", "execute",
+           "SweepResult", "SweepError", "SweepBusyError", "SweepOutputError", "SweepClusterError", "SweepInputError", "article_study", "run_sweep", "prepare", "execute",
            "run_task", "required_fmus", "default_fmu_dir", "code_sha256",
            "parse_values", "parse_assignment", "register_cli", "STOP_AFTER_ENV"]
 
@@ -134,6 +134,12 @@ class SweepBusyError(SweepError):
 class SweepOutputError(SweepError):
     """The output folder cannot be written: full disk, read-only, not a folder (CLI: one
     line, exit 2).  Nothing is left half-written; journaled curves are kept."""
+
+
+class SweepInputError(SweepError):
+    """Every failed task failed on its input: a parameter, an FMU, a method that cannot
+    work for that mount (experiment.Unsuitable) -- CLI: one line, exit 2, like the same
+    experiment under `run`.  Journaled curves are kept."""
 
 
 class SweepClusterError(SweepError):
@@ -1246,7 +1252,11 @@ def _execute_locked(plan: _Plan, t0: float) -> SweepResult:
         bar.close()
     if failures:
         t, exc = failures[0]
-        raise SweepError(f"{len(failures)} of {len(plan.tasks)} tasks failed "
+        from .fmu import FMICallError, FMUError
+        inputs = all(isinstance(e, (ValueError, FMUError)) and not isinstance(e, FMICallError)
+                     for _, e in failures)
+        raise (SweepInputError if inputs else SweepError)(
+                         f"{len(failures)} of {len(plan.tasks)} tasks failed "
                          f"({len(done)} journaled in {out}; fix and rerun with --resume); "
                          f"first: {t.key}: {type(exc).__name__}: "
                          f"{str(exc).splitlines()[0] if str(exc) else ''}")

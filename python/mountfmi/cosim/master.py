@@ -96,7 +96,8 @@ from fmpy import fmi2
 from ..fmu import FMUError, Logger, instantiate, set_parameters
 from .assembly import Assembly, AssemblyError, _split
 
-__all__ = ["Master", "Result", "Stats", "CosimError", "benchmark_overhead", "simulate"]
+__all__ = ["Master", "Result", "Stats", "CosimError", "CosimInputError", "benchmark_overhead",
+           "simulate"]
 
 class CosimError(RuntimeError):
     """An FMI call failed during co-simulation."""
@@ -106,6 +107,15 @@ class CosimError(RuntimeError):
         self.status = status
         st = f" with status {status}" if status is not None else ""
         super().__init__(f"{component}: {call} failed{st} at t = {time:.17g}: {message}")
+
+    def __reduce__(self):   # picklable: a sweep's pool and Dask workers send it back
+        return (type(self), (self.component, self.call, self.time, self.fmu_message,
+                             self.status))
+
+
+class CosimInputError(CosimError, FMUError):
+    """An FMU that cannot be instantiated, or a parameter it refuses, before the first
+    step: the input is at fault, as for the direct engine's FMUError (CLI: exit 2)."""
 
 
 @dataclass
@@ -153,7 +163,8 @@ class _Unit:
         try:
             self.inst = instantiate(self.loaded, "cs", name, self.logger)
         except FMUError as exc:
-            raise CosimError(name, "fmi2Instantiate", master.start_time, str(exc)) from None
+            raise CosimInputError(name, "fmi2Instantiate", master.start_time,
+                                  str(exc)) from None
         f = self.inst._functions
         self.c = self.inst.component
         self.f_do, self.f_set, self.f_get = f["fmi2DoStep"], f["fmi2SetReal"], f["fmi2GetReal"]
@@ -870,7 +881,8 @@ class Master:
             try:
                 set_parameters(u.inst, u.loaded, self.parameters(u.name))
             except FMUError as exc:
-                raise CosimError(u.name, "fmi2SetReal (parameters)", t0, str(exc)) from None
+                raise CosimInputError(u.name, "fmi2SetReal (parameters)", t0,
+                                      str(exc)) from None
             self._call(u, "fmi2EnterInitializationMode", t0, u.inst.enterInitializationMode)
         ev0 = self._ev(t0)
         propagate = self.initial_inputs == "outputs"
