@@ -308,8 +308,42 @@ class ISO8608Road(_Lines):
         return 1.0 / (self.dn * self.speed_mps)
 
 
+def _sine_of_phase(A, ph, d1, d2, d3, n, name):
+    """The n-th time derivative of A sin(ph(t)), from the phase's first three time
+    derivatives d1, d2, d3 (the chirps' closed forms)."""
+    sn, cs = np.sin(ph), np.cos(ph)
+    if n == 0:
+        return A * sn
+    if n == 1:
+        return A * cs * d1
+    if n == 2:
+        return A * (cs * d2 - sn * d1**2)
+    if n == 3:
+        return A * (cs * d3 - 3 * sn * d1 * d2 - cs * d1**3)
+    raise ValueError(f"{name} provides derivatives up to order 3")
+
+
 @dataclass(frozen=True)
-class LogChirp(Excitation):
+class _Chirp(Excitation):
+    """What both sweeps share: A sin(phi(t) + phase) from f0 to f1 in `duration`."""
+    f0: float
+    f1: float
+    duration: float
+    amplitude: float = 1e-3
+    phase: float = 0.0
+
+    def __post_init__(self):
+        _positive(f0=self.f0, f1=self.f1, duration=self.duration, amplitude=self.amplitude)
+        if self.f1 == self.f0:
+            raise ValueError("f1 must differ from f0")
+
+    @property
+    def band_hz(self) -> tuple:
+        return (min(self.f0, self.f1), max(self.f0, self.f1))
+
+
+@dataclass(frozen=True)
+class LogChirp(_Chirp):
     """Exponential sweep s = A sin(phi(t) + phase), f(t) = f0 exp(t / L), L = D/ln(f1/f0).
 
     phi(t) = 2 pi f0 L (exp(t/L) - 1); every derivative is closed form since
@@ -318,87 +352,38 @@ class LogChirp(Excitation):
     all t; the caller simulates [0, duration]. Note v(0) = A w0 != 0: starting from rest
     the body sees a velocity step, i.e. a transient, as with any sine started at t = 0.
     """
-    f0: float
-    f1: float
-    duration: float
-    amplitude: float = 1e-3
-    phase: float = 0.0
-
-    def __post_init__(self):
-        _positive(f0=self.f0, f1=self.f1, duration=self.duration, amplitude=self.amplitude)
-        if self.f1 == self.f0:
-            raise ValueError("f1 must differ from f0")
 
     @property
     def L(self) -> float:
         return self.duration / math.log(self.f1 / self.f0)
 
-    @property
-    def band_hz(self) -> tuple:
-        return (min(self.f0, self.f1), max(self.f0, self.f1))
-
     def instantaneous_frequency_hz(self, t):
         return self.f0 * np.exp(np.asarray(t, float) / self.L)
 
     def _nth(self, t, n):
-        L, A = self.L, self.amplitude
+        L = self.L
         w = 2 * np.pi * self.f0 * np.exp(t / L)
         ph = 2 * np.pi * self.f0 * L * (np.exp(t / L) - 1.0) + self.phase
-        sn, cs = np.sin(ph), np.cos(ph)
-        d1, d2, d3 = w, w / L, w / L**2
-        if n == 0:
-            return A * sn
-        if n == 1:
-            return A * cs * d1
-        if n == 2:
-            return A * (cs * d2 - sn * d1**2)
-        if n == 3:
-            return A * (cs * d3 - 3 * sn * d1 * d2 - cs * d1**3)
-        raise ValueError("LogChirp provides derivatives up to order 3")
+        return _sine_of_phase(self.amplitude, ph, w, w / L, w / L**2, n, "LogChirp")
 
 
 @dataclass(frozen=True)
-class LinearChirp(Excitation):
+class LinearChirp(_Chirp):
     """Linear sweep s = A sin(phi(t) + phase), f(t) = f0 + (f1 - f0) t / duration.
 
     phi(t) = 2 pi (f0 t + k t^2 / 2), k = (f1 - f0) / duration: equal time per hertz, so
     the high frequencies get most of the sweep (the log chirp's equal time per octave
     suits a mount's wide band better; this one is the shaker tables' other classic).
     """
-    f0: float
-    f1: float
-    duration: float
-    amplitude: float = 1e-3
-    phase: float = 0.0
-
-    def __post_init__(self):
-        _positive(f0=self.f0, f1=self.f1, duration=self.duration, amplitude=self.amplitude)
-        if self.f1 == self.f0:
-            raise ValueError("f1 must differ from f0")
-
-    @property
-    def band_hz(self) -> tuple:
-        return (min(self.f0, self.f1), max(self.f0, self.f1))
 
     def instantaneous_frequency_hz(self, t):
         return self.f0 + (self.f1 - self.f0) / self.duration * np.asarray(t, float)
 
     def _nth(self, t, n):
-        A = self.amplitude
         k = (self.f1 - self.f0) / self.duration
         w = 2 * np.pi * (self.f0 + k * t)
-        dw = 2 * np.pi * k
         ph = 2 * np.pi * (self.f0 * t + 0.5 * k * (t * t)) + self.phase
-        sn, cs = np.sin(ph), np.cos(ph)
-        if n == 0:
-            return A * sn
-        if n == 1:
-            return A * cs * w
-        if n == 2:
-            return A * (cs * dw - sn * w**2)
-        if n == 3:
-            return A * (-cs * w**3 - 3 * sn * w * dw)
-        raise ValueError("LinearChirp provides derivatives up to order 3")
+        return _sine_of_phase(self.amplitude, ph, w, 2 * np.pi * k, 0.0, n, "LinearChirp")
 
 
 @dataclass(frozen=True)
