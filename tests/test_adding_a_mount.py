@@ -347,11 +347,18 @@ print("ssp and container ok")
 '''
     assert "ssp and container ok" in _run(copy, "-c", script).stdout
 
-    # -- the test suite in the copy: the regression suite, and the catalogue's and the
-    #    library's tests (they read the catalogue, they list no mount of their own)
-    _run(copy, "-m", "pytest", "tests/regression", "tests/test_mounts.py",
-         "tests/modelica/test_library.py", "-n", "2", "-p", "no:cacheprovider", "-q",
-         timeout=3600)
+    # -- the test suite in the copy: every regression check that depends on which FMUs
+    #    and mounts there are (freshness of every FMU and of the manifest, every FMU's
+    #    reference, every mount's reference curves, `regress` on fmus/), and the
+    #    catalogue's and the library's tests (they read the catalogue, they list no mount
+    #    of their own).  The regression tests that do not depend on the catalogue (a
+    #    tampered binary, determinism, rebuilds with fmpy's builder, K off in a rebuild)
+    #    run on the repository itself; run again here they would only double the time.
+    _run(copy, "-m", "pytest", "tests/regression/test_references.py",
+         "tests/regression/test_freshness.py::test_checked_in_fmus_are_fresh",
+         "tests/regression/test_regress.py::test_the_checked_in_fmus_pass_fmi2_and_fmi3",
+         "tests/test_mounts.py", "tests/modelica/test_library.py",
+         "-n", "2", "-p", "no:cacheprovider", "-q", timeout=3600)
 
     # -- what changed: the library, the FMUs and their references, nothing else
     status = _git("status", "--porcelain", "--untracked-files=all", cwd=copy)
