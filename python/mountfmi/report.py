@@ -34,6 +34,7 @@ import numpy as np
 
 from . import closedform as cf
 from . import mounts
+from .cache import fsync_dir
 
 __all__ = ["columns", "param_columns", "unit_text", "Curve", "Line", "Figure",
            "format_value", "write_table", "read_table", "table_bytes", "parquet_engine",
@@ -112,21 +113,8 @@ def atomic_write_bytes(path, data: bytes) -> Path:
         if isinstance(exc, OSError):   # the user's path, not the temporary file
             raise oserror_about(exc, path) from None
         raise
-    _fsync_dir(path.parent)
+    fsync_dir(path.parent)
     return path
-
-
-def _fsync_dir(folder) -> None:
-    try:
-        fd = os.open(folder, os.O_RDONLY)
-    except OSError:
-        return
-    try:
-        os.fsync(fd)
-    except OSError:
-        pass
-    finally:
-        os.close(fd)
 
 
 # ------------------------------------------------------------------------------ tables
@@ -211,7 +199,7 @@ def write_table(rows: Sequence[Mapping], path, fmt: str = "csv") -> Path:
         except FileNotFoundError:
             pass
         raise
-    _fsync_dir(path.parent)
+    fsync_dir(path.parent)
     return path
 
 
