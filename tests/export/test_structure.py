@@ -158,3 +158,39 @@ end N;
 """)
     with pytest.raises(frontend.ModelicaError, match="nonlinear algebraic"):
         structure.reduce(frontend.flatten(tree, "L.N"))
+
+
+def test_a_chain_of_calculated_parameters_stays_one_shared_expression(make_library):
+    """p_k = mod(16807 p_(k-1), 2^31 - 1), k = 1..60 (BaseRoad's generator), used by
+    every equation: each p_k is closed once, in dependency order, so the outputs stay
+    linear in the chain's length (re-substituting the whole vector until nothing changed
+    copied every level: 60^2/2 mods) and the values are the exact integer sequence."""
+    n = 60
+    params = "\n".join(f"  parameter Real p{k} = mod(16807*p{k - 1}, 2147483647);"
+                       for k in range(1, n + 1))
+    outs = "\n".join(f"  output Real y{k};" for k in range(1, n + 1))
+    eqs = "\n".join(f"  y{k} = p{k}*time;" for k in range(1, n + 1))
+    tree = _library(make_library, f"model Chain\n  parameter Real p0 = 7;\n{params}\n{outs}\n"
+                                  f"equation\n{eqs}\nend Chain;\n")
+    m = structure.reduce(frontend.flatten(tree, "L.Chain"))
+    assert [v.name for v in m.parameters] == ["p0"]
+    f = ca.Function("f", [m.p, m.t], [ca.vertcat(*[e for _, e in m.outputs])])
+    assert f.n_instructions() < 10 * n, f.n_instructions()
+    x, want = 7, []
+    for _ in range(n):
+        x = x * 16807 % 2147483647
+        want.append(x)
+    assert np.array(f(7.0, 1.0)).ravel().tolist() == want
+
+
+def test_a_cycle_of_parameter_bindings_is_refused(make_library):
+    tree = _library(make_library, """
+model Cyc
+  parameter Real a = 2*b; parameter Real b = a + 1;
+  output Real y;
+equation
+  y = a*time;
+end Cyc;
+""")
+    with pytest.raises(frontend.ModelicaError, match="form a cycle"):
+        structure.reduce(frontend.flatten(tree, "L.Cyc"))

@@ -75,21 +75,36 @@ def _resolve_parameters(model: FlatModel):
     free = [v for v in params if isinstance(v.binding, float) and not v.final]
     calculated = [v for v in params if v not in free]
     free_syms = {_name(v.sym) for v in free}
+    raw = {_name(v.sym): (ca.SX(v.binding) if isinstance(v.binding, float) else v.binding)
+           for v in calculated}
+    # Bindings may refer to other calculated parameters: close them in dependency order,
+    # each once, so that a parameter used by many others stays one shared expression (a
+    # chain p_k = f(p_(k-1)) stays linear in size; re-substituting the whole vector until
+    # a fixed point copied every level, quadratic in the chain's length).
+    deps = nx.DiGraph()
+    deps.add_nodes_from(raw)
+    for n, e in raw.items():
+        deps.add_edges_from((d, n) for d in {_name(s) for s in _symvars(e)} if d in raw)
+    try:
+        order = list(nx.topological_sort(deps))
+    except nx.NetworkXUnfeasible:
+        cycle = [a for a, _ in nx.find_cycle(deps)]
+        raise ModelicaError(f"{model.name}: the bindings of parameters {cycle} form a "
+                            "cycle") from None
+    closed: dict[str, ca.SX] = {}
+    for n in order:
+        e = raw[n]
+        used = [s for s in _symvars(e) if _name(s) in raw]
+        if used:
+            e = ca.substitute(e, ca.vertcat(*used), ca.vertcat(*[closed[_name(s)] for s in used]))
+        closed[n] = e
     subs_from = [v.sym for v in calculated]
-    subs_to = [ca.SX(v.binding) if isinstance(v.binding, float) else v.binding for v in calculated]
-    # Bindings may refer to other calculated parameters: substitute until closed.
-    for _ in range(len(calculated) + 1):
-        if not subs_from:
-            break
-        new_to = ca.substitute(subs_to, subs_from, subs_to)
-        if all(ca.is_equal(a, b, 100) for a, b in zip(new_to, subs_to)):
-            break
-        subs_to = new_to
+    subs_to = [closed[_name(v.sym)] for v in calculated]
     for v, e in zip(calculated, subs_to):
         left = {_name(s) for s in _symvars(e)} - free_syms - {"time"}
         if left:
             raise ModelicaError(f"{model.name}: parameter {v.name} depends on {sorted(left)}, "
-                                "which are not parameters (or form a cycle)")
+                                "which are not parameters")
     return free, list(zip(calculated, subs_to)), subs_from, subs_to
 
 
@@ -221,7 +236,8 @@ def _pantelides(system: _System) -> None:
 # --------------------------------------------------------------------------- dummy derivatives
 
 
-def _random_point(system: _System, params: list[Variable], rng) -> tuple[list, list]:
+def _random_point(system: _System, params: list[Variable], rng) -> tuple[list, list, dict]:
+    """(symbols, values, {symbol's element hash: value}) of a random point."""
     syms, vals = [], []
     for v in params:
         base = v.binding if isinstance(v.binding, float) else 1.0
@@ -236,13 +252,16 @@ def _random_point(system: _System, params: list[Variable], rng) -> tuple[list, l
         vals.append(rng.uniform(-1.0, 1.0))
     syms.append(system.model.time)
     vals.append(rng.uniform(0.1, 1.0))
-    return syms, vals
+    return syms, vals, {s.element_hash(): v for s, v in zip(syms, vals)}
 
 
 def _numeric(expr: ca.SX, point) -> np.ndarray:
-    syms, vals = point
-    f = ca.Function("f", [ca.vertcat(*syms)], [ca.densify(expr)])
-    return np.array(f(np.array(vals)), dtype=float)
+    """expr at the point, as a function of only the symbols it uses (a Function of every
+    symbol of the point, per call, made large models quadratic to build)."""
+    value = point[2]
+    used = ca.symvar(expr)
+    f = ca.Function("f", [ca.vertcat(*used) if used else ca.SX(0, 1)], [ca.densify(expr)])
+    return np.array(f(np.array([value[s.element_hash()] for s in used])), dtype=float)
 
 
 def _dummy_derivatives(system: _System, point) -> set[str]:
@@ -400,21 +419,20 @@ def _causalize(system: _System, states: list[str], point, guards, param_names):
                 dg.add_edge(eq_of[n], i)  # eq_of[n] must be solved before i
     cond = nx.condensation(dg)
     var_of = {i: ("v", n) for n, i in eq_of.items()}
-    solved_syms, solved_exprs = [], []
     solution: dict[str, ca.SX] = {}
     for c in nx.topological_sort(cond):
         block = sorted(cond.nodes[c]["members"])
         names = [var_of[i][1] for i in block]
         r = ca.vertcat(*[system.eqs[i] for i in block])
-        if solved_syms:
-            r = ca.substitute(r, ca.vertcat(*solved_syms), ca.vertcat(*solved_exprs))
+        # the unknowns of earlier blocks that this one uses, by their solutions (only
+        # those: substituting every solved unknown made the loop quadratic in size)
+        used = [s for s in _symvars(r) if _name(s) in solution]
+        if used:
+            r = ca.substitute(r, ca.vertcat(*used), ca.vertcat(*[solution[_name(s)] for s in used]))
         sol = _solve_linear(r, [system.sym[n] for n in names], point,
                             [system.texts[i] for i in block], guards, param_names)
         for n, e in zip(names, sol):
-            e = ca.simplify(e)
-            solution[n] = e
-            solved_syms.append(system.sym[n])
-            solved_exprs.append(e)
+            solution[n] = ca.simplify(e)
     return solution
 
 
@@ -427,10 +445,12 @@ def reduce(model: FlatModel, seed: int = 20251013) -> ExplicitModel:
     free, calculated, dep_syms, dep_exprs = _resolve_parameters(model)
     param_names = {_name(v.sym) for v in free}
 
+    dep_v, dep_e = (ca.vertcat(*dep_syms), ca.vertcat(*dep_exprs)) if dep_syms else (None, None)
+
     def subst_params(e):
         if e is None or isinstance(e, float) or not dep_syms:
             return e
-        return ca.substitute(e, ca.vertcat(*dep_syms), ca.vertcat(*dep_exprs))
+        return ca.substitute(e, dep_v, dep_e)
 
     eqs = [subst_params(e) for e in model.equations]
     for vname in model.derivatives:
