@@ -156,11 +156,46 @@ def test_iso8608_psd_formula():
         ex.ISO8608Road("Z", 10.0)
 
 
+def test_park_miller_is_the_minimal_standard_generator():
+    """Park & Miller (1988)'s own check: from 1 the 10,000th state is 1043618065, the
+    start x_0 of seed 0 (the road skips 10,000 states after seed + 1); a loop in
+    integers gives the same states for other seeds."""
+    M, x = 2**31 - 1, 1
+    for _ in range(10_000):
+        x = x * 16807 % M
+    assert x == 1043618065
+    for seed in (0, 4, 2**31 - 3):
+        x = seed + 1
+        for _ in range(10_000):
+            x = x * 16807 % M
+        want = []
+        for _ in range(5):
+            x = x * 16807 % M
+            want.append(x)
+        assert ex.park_miller_states(seed, 5).tolist() == want
+    for bad in (-1, 2**31 - 2, 1.5, True, "3"):
+        with pytest.raises(ValueError, match="seed must be an integer 0..2147483645"):
+            ex.park_miller_states(bad, 3)
+
+
+def test_iso8608_road_phases_come_from_park_miller():
+    """Line i (from the bottom of the band) has the phase x_i (2 pi / M) of the seed's
+    states, whatever the band: the road the BaseRoad source FMU makes."""
+    r = ex.ISO8608Road("C", 20.0, n_min=0.5, n_max=1.0, dn=0.01, seed=9)
+    assert r.frequencies_hz.size == 51
+    want = ex.park_miller_states(9, 51) * (2 * np.pi / (2**31 - 1))
+    assert np.array_equal(r.phases, want)
+    assert not np.array_equal(r.phases, ex.ISO8608Road("C", 20.0, 0.5, 1.0, 0.01, seed=10).phases)
+    with pytest.raises(ValueError, match="seed"):
+        ex.ISO8608Road("C", 20.0, seed=-1)
+
+
 def test_iso8608_welch_matches_formula():
     """Welch PSD of a generated class C road at 20 m/s against Gd(f/v)/v.
 
     Tolerance: each third-octave band from 0.5 Hz to the top of the band within 15 %,
-    and the mean absolute deviation over the bands below 5 % (found 1.8 %, max 4.8 %).
+    and the mean absolute deviation over the bands below 5 % (found 1.2 %, max 3.6 % with the
+    Park-Miller phases; 1.8 %, 4.8 % with the numpy phases before).
     """
     r = ex.ISO8608Road("C", 20.0, dn=0.004, seed=3)
     fs = 200.0

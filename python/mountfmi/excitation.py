@@ -10,9 +10,11 @@ signal is a small frozen dataclass with
     band_hz                   (fmin, fmax) of the excited band
 
 Each signal (and each wrapper below) is also a base-motion source FMU of the library
-(MountFMI.FMUs.BaseExcitation, BaseMultisine, BaseRandom, BaseLogChirp, BaseLinearChirp,
-BasePulse): the FMU evaluates the same formula, term by term, so the stitched assembly
-drives the mount with the signal the estimators are told about.
+(MountFMI.FMUs.BaseExcitation, BaseMultisine, BaseRandom, BaseRoad, BaseLogChirp,
+BaseLinearChirp, BasePulse): the FMU evaluates the same formula, term by term, so the
+stitched assembly drives the mount with the signal the estimators are told about. The
+ISO 8608 road's FMU makes its lines itself from class, speed, band and seed: its phases
+come from a generator both can state exactly (park_miller_states).
 
 Line-spectrum signals (Sine, Multisine, BandLimitedRandom, ISO8608Road) are sums of
 cosines A_k cos(w_k t + phi_k) and also expose frequencies_hz, amplitudes, phases
@@ -261,14 +263,43 @@ def iso8608_psd(n, road_class: str = "A", waviness: float = 2.0, n0: float = 0.1
     return ISO8608_GD0[road_class] * (np.asarray(n, float) / n0) ** (-waviness)
 
 
+#: The Park-Miller "minimal standard" generator x_(i+1) = 16807 x_i mod (2^31 - 1).
+PARK_MILLER_A, PARK_MILLER_M = 16807, 2**31 - 1
+#: States skipped after seed + 1: the first, 16807 (seed + 1), is below 1e-5 M for every
+#: seed under 1000, and would give an ISO 8608 road's largest line the phase 0.
+PARK_MILLER_SKIP = 10_000
+
+
+def park_miller_states(seed: int, n: int) -> np.ndarray:
+    """x_1..x_n of the Park-Miller generator from x_0 = 16807^10000 (seed + 1) mod M (its
+    10,000th state from seed + 1; seed an integer 0..2^31 - 3), in integer arithmetic.
+
+    The road's phases x_i (2 pi / M): the BaseRoad source FMU computes the same states in
+    IEEE double (every product below 2^48, so exact on every platform), so a seed gives
+    one road in the harness and in the FMU; unlike numpy's generators this one is a
+    formula a Modelica model can state.
+    """
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) \
+            or not 0 <= seed <= PARK_MILLER_M - 2:
+        raise ValueError(f"seed must be an integer 0..{PARK_MILLER_M - 2}, got {seed!r}")
+    out = np.empty(int(n))
+    x = pow(PARK_MILLER_A, PARK_MILLER_SKIP, PARK_MILLER_M) * (int(seed) + 1) % PARK_MILLER_M
+    for i in range(out.size):
+        x = x * PARK_MILLER_A % PARK_MILLER_M
+        out[i] = x
+    return out
+
+
 @dataclass(frozen=True)
 class ISO8608Road(_Lines):
     """ISO 8608 road profile under a vehicle at constant speed, as a sum of cosines.
 
     z(x) = sum_k sqrt(2 Gd(n_k) dn) cos(2 pi n_k x + phi_k), n_k = k dn in
-    [n_min, n_max] (ISO 8608 range 0.011 .. 2.83 cycles/m), random phases from `seed`;
-    x = speed t, so line k is at f_k = speed n_k Hz and the time-domain one-sided PSD is
-    Gd(f / speed) / speed. The profile repeats every 1/dn metres (period 1/(dn speed)).
+    [n_min, n_max] (ISO 8608 range 0.011 .. 2.83 cycles/m); x = speed t, so line k is at
+    f_k = speed n_k Hz and the time-domain one-sided PSD is Gd(f / speed) / speed. The
+    profile repeats every 1/dn metres (period 1/(dn speed)). The i-th line from the bottom
+    has the phase x_i (2 pi / M) of `park_miller_states(seed, ...)`: the road the BaseRoad
+    source FMU makes from the same class, speed, band and seed.
     """
     road_class: str
     speed_mps: float
@@ -288,7 +319,7 @@ class ISO8608Road(_Lines):
             raise ValueError("no spatial line falls in [n_min, n_max]")
         n = k * self.dn
         amp = np.sqrt(2.0 * self.psd_formula(n) * self.dn)
-        ph = np.random.default_rng(self.seed).uniform(0.0, 2 * np.pi, k.size)
+        ph = park_miller_states(self.seed, k.size) * (2 * np.pi / PARK_MILLER_M)
         self._set_lines(n * self.speed_mps, amp, ph)
 
     def psd_formula(self, n):
