@@ -178,6 +178,20 @@ def test_random_iso8608_road():
     assert np.min(res.coherence) > 0.98
 
 
+def test_random_iso8608_road_on_the_stitched_assembly():
+    """The road from the road source FMU (BaseRoad makes each Welch band's ISO 8608 road,
+    up to 300 lines, from class, speed, band and seed) through the mount and Body FMUs:
+    within the random method's tolerance (measured 0.27 %, 1.27 deg), and the same curve
+    as the stitched-external car driven by the harness's own road, to 1e-9 (measured
+    5e-15): the FMU's road is the harness's."""
+    f = np.geomspace(2.0, 20, 12)
+    kw = dict(method="random", signal="iso8608", decade_bands=1.5)
+    res = E.transmissibility("parallel", f, assembly="stitched", **kw)
+    _check(res, 0.03, 1.5)
+    ext = E.transmissibility("parallel", f, assembly="stitched-external", **kw)
+    assert np.max(np.abs(res.response / ext.response - 1)) <= 1e-9
+
+
 # ------------------------------------------------------------------ stitched (fast)
 
 def test_stitched_stepped_sine_fast_representative():

@@ -6,7 +6,8 @@ import pytest
 from mountfmi.cosim import (Assembly, AssemblyError, Component, Connection, ExternalInput,
                             Master, quarter_car)
 from mountfmi.cosim.assembly import SOURCE_ENVELOPE
-from mountfmi.excitation import BandLimitedRandom, Faded, LogChirp, Multisine, Pulse, Sine
+from mountfmi.excitation import (BandLimitedRandom, Faded, ISO8608Road, LogChirp, Multisine, Pulse,
+                                 Sine)
 
 FMUS = Path(__file__).resolve().parents[2] / "fmus"
 MOUNTS = ["parallel", "series", "typeI", "typeII", "typeIII"]
@@ -47,6 +48,11 @@ def test_stitched_base_is_the_catalogue_source_of_the_signal():
     blr = BandLimitedRandom(1e-3, 1.0, 10.0, df=0.1)     # 91 lines: over 32, within 128
     assert Path(quarter_car("series", "stitched", fmu_dir=FMUS, base=blr)
                 .component("base").fmu).name == "BaseRandom.fmu"
+    road = quarter_car("series", "stitched", fmu_dir=FMUS,
+                       base=ISO8608Road("E", 25.0, dn=0.01, seed=4)).component("base")
+    assert Path(road.fmu).name == "BaseRoad.fmu"       # 282 lines, made by the FMU itself
+    assert {k: road.parameters[k] for k in ("road_class", "speed", "seed", "dn")} == {
+        "road_class": 5.0, "speed": 25.0, "seed": 4.0, "dn": 0.01}
     for sig, fmu in ((LogChirp(1.0, 10.0, 5.0), "BaseLogChirp.fmu"),
                      (Pulse(1e-3, 0.01), "BasePulse.fmu"), (Sine(1e-3, 2.0), "BaseExcitation.fmu")):
         assert Path(quarter_car("series", "stitched", fmu_dir=FMUS, base=sig)

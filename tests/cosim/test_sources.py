@@ -5,8 +5,14 @@ evaluated through its FMI 2 Model Exchange interface (no states: setTime, getRea
 compared with the harness signal it stands for (mountfmi.excitation, through
 cosim.assembly.base_source): s, v, a to 1e-12 of each quantity's peak; v and a against
 central differences of the FMU's own s and v (v = der(s) exactly, as the mounts need);
-the Co-Simulation interface gives the same values after doStep; the ISO 8608 road made
-by the random source has the displacement PSD of its class.
+the Co-Simulation interface gives the same values after doStep.
+
+The ISO 8608 road source (BaseRoad) makes its lines itself from class, speed, band and
+seed: its FMI 2 and FMI 3 FMUs against the harness road to 1e-12; one period of its s
+has, line by line, the displacement PSD of the class formula (computed here, not by the
+harness) and the phases of a Park-Miller generator run here in integers; a seed gives
+the same bits in every instance and FMI version, another seed another road; bad
+parameters are refused in the FMU's own words.
 """
 from pathlib import Path
 
@@ -16,7 +22,8 @@ import pytest
 from mountfmi import excitation as ex
 from mountfmi import fmu as F
 from mountfmi import mounts
-from mountfmi.cosim.assembly import SOURCE_ENVELOPE, SOURCE_LINES, AssemblyError, base_source
+from mountfmi.cosim.assembly import (ROAD_LINES, SOURCE_ENVELOPE, SOURCE_LINES, AssemblyError,
+                                     base_source)
 from mountfmi.export.catalogue import SIGNALS
 
 FMUS = Path(__file__).resolve().parents[2] / "fmus"
@@ -33,26 +40,28 @@ SIGNALS_BY_SOURCE = {
                                                    1.0), 1.0, t_on=0.0, t_off=9.0,
                                         fade_out=1.0), 12.0),
     "pulse": ex.Pulse(1e-3, 0.01, start=0.1),
+    "road": ex.Faded(ex.ISO8608Road("D", 15.0, dn=0.01, seed=5), 2.0),
 }
 #: highest frequency in each signal above [Hz] (the pulse: its cos(4 pi u / tau) term)
 W_MAX_HZ = {"sine": 3.3, "multisine": 3.0, "random": 10.0, "logChirp": 20.0,
-            "linearChirp": 20.0, "pulse": 2.0 / 0.01}
+            "linearChirp": 20.0, "pulse": 2.0 / 0.01, "road": 2.83 * 15.0}
 TIMES = {"pulse": np.linspace(0.0, 0.3, 3001)}
 DEFAULT_TIMES = np.linspace(0.0, 30.0, 3001)
 
 
-def _me(ident, values):
-    lf = F.open_fmu(FMUS / f"{ident}.fmu", "me")
+def _me(ident, values, fmi=2):
+    lf = F.open_fmu((FMUS / "fmi3" if fmi == 3 else FMUS) / f"{ident}.fmu", "me")
     inst = F.instantiate(lf, "me", "source")
     F.initialize(inst, lf, values)
     inst.enterContinuousTimeMode()
     return lf, inst
 
 
-def _evaluate(signal, t):
+def _evaluate(signal, t, fmi=2, **overrides):
     """(s, v, a) of the source FMU that makes `signal`, at the times t."""
     kind, values = base_source(signal)
-    lf, inst = _me(mounts.catalogue(FMUS).source(kind), {**SOURCE_ENVELOPE, **values})
+    lf, inst = _me(mounts.catalogue(FMUS).source(kind),
+                   {**SOURCE_ENVELOPE, **values, **overrides}, fmi)
     vr = [lf.vr[n] for n in ("s", "v", "a")]
     out = np.empty((3, t.size))
     try:
@@ -125,7 +134,7 @@ def test_co_simulation_interface_gives_the_same_values():
     assert np.all(err <= 1e-12), err
 
 
-@pytest.mark.parametrize("kind", ["multisine", "logChirp", "pulse"])
+@pytest.mark.parametrize("kind", ["multisine", "logChirp", "pulse", "road"])
 def test_output_derivatives_are_exact(kind):
     """fmi2GetRealOutputDerivatives of s and v (what the master interpolates the mount's
     inputs with) are v and a of the harness signal to 1e-10 of the peak: the exporter's
@@ -152,24 +161,112 @@ def test_output_derivatives_are_exact(kind):
     assert np.all(err <= 1e-10), err
 
 
-def test_iso8608_road_has_the_psd_of_its_class():
-    """One period of the road (126 lines, class C at 20 m/s) from the random source FMU:
-    the periodogram on the road's own line grid is Gd(f / v) / v to 1e-9."""
-    road = ex.ISO8608Road("C", 20.0, n_min=0.05, n_max=0.3, dn=0.002, seed=11)
-    assert road.frequencies_hz.size <= SOURCE_LINES["random"]
-    period = road.period
-    n = 4096
+#: the road of the road tests below: the whole ISO 8608 band, class C at 20 m/s, on the
+#: BaseRoad default grid dn = 0.01 cycles/m (282 lines, a 100 m road, period 5 s)
+ROAD = ex.ISO8608Road("C", 20.0, dn=0.01, seed=11)
+
+
+def _park_miller(seed, n):
+    """x_1..x_n of x_(i+1) = 16807 x_i mod (2^31 - 1), in integers, 10,000 states after
+    seed + 1 (BaseRoad's documented start)."""
+    x, out = seed + 1, []
+    for _ in range(10_000):
+        x = x * 16807 % 2147483647
+    for _ in range(n):
+        x = x * 16807 % 2147483647
+        out.append(x)
+    return np.array(out, float)
+
+
+@pytest.mark.parametrize("fmi", [2, 3])
+def test_road_source_is_the_harness_road(fmi):
+    """BaseRoad (FMI 2 and FMI 3) makes the harness's ISO8608Road from class, speed, band
+    and seed alone: s, v, a to 1e-12 of each peak over six road periods."""
+    kind, values = base_source(ROAD)
+    assert kind == "road"     # the road's parameters, not its lines
+    assert values == {"road_class": 3.0, "speed": 20.0, "seed": 11.0, "n_min": 0.011,
+                      "n_max": 2.83, "dn": 0.01, "waviness": 2.0}
+    t = np.linspace(0.0, 30.0, 3001)
+    got = _evaluate(ROAD, t, fmi)
+    want = ROAD.derivatives(t, 2)
+    err = np.max(np.abs(got - want), axis=1) / np.max(np.abs(want), axis=1)
+    assert np.all(err <= 1e-12), f"FMI {fmi}: s, v, a relative errors {err}"
+
+
+def test_road_source_has_the_psd_and_phases_of_its_class_and_seed():
+    """One period of the road (n = 1024 samples over 5 s: line i on FFT bin k = k_min +
+    i - 1 exactly): the one-sided periodogram 2 |X_k|^2 / df of the FMU's s is the ISO
+    8608 class formula Gd(n) = 256e-6 (n/0.1)^-2 m^3 (class C) as a time PSD Gd(f/v)/v,
+    computed here, to 1e-9 (measured 1e-13); the phases are 2 pi x_i / M of the
+    Park-Miller states computed here in integers, to 1e-9 rad; the other bins are empty
+    to 1e-12 of the largest line."""
+    v, dn, n = 20.0, 0.01, 1024
+    period = 1.0 / (dn * v)
     t = np.arange(n) * period / n
-    s = _evaluate(road, t)[0]
+    s = _evaluate(ROAD, t)[0]
     X = np.fft.rfft(s) / n
     df = 1.0 / period
-    k = np.rint(road.frequencies_hz / df).astype(int)
-    psd = 2 * np.abs(X[k]) ** 2 / df              # one-sided [m^2/Hz]
-    np.testing.assert_allclose(psd, road.psd_time(road.frequencies_hz), rtol=1e-9)
+    k = np.arange(2, 284)            # ceil(0.011/0.01) .. floor(2.83/0.01): 282 lines
+    f = k * dn * v
+    psd = 2 * np.abs(X[k]) ** 2 / df
+    Gd = 16e-6 * 4.0 ** 2 * (f / v / 0.1) ** -2.0
+    np.testing.assert_allclose(psd, Gd / v, rtol=1e-9)
+    phases = _park_miller(11, k.size) * (2 * np.pi / 2147483647)
+    dphi = np.angle(X[k] * np.exp(-1j * phases))
+    assert np.max(np.abs(dphi)) < 1e-9
     off = np.setdiff1d(np.arange(1, n // 2), k)
     assert np.max(np.abs(X[off])) < 1e-12 * np.max(np.abs(X[k]))
-    # and the class formula itself: Gd(n0) = 16e-6 * 4^2 m^3 for class C
-    assert road.psd_formula(0.1) == pytest.approx(256e-6)
+
+
+def test_road_source_is_reproducible_and_seeded():
+    """Same seed: the same bits in a second instance and in the FMI 3 FMU; another seed:
+    another road with the same lines (so the same RMS over a period, sum A^2 / 2, to
+    1e-12: 1024 samples, more than twice the highest line's bin 283)."""
+    t = np.linspace(0.0, 5.0, 1025)
+    a = _evaluate(ROAD, t)
+    assert np.array_equal(a, _evaluate(ROAD, t))
+    assert np.array_equal(a, _evaluate(ROAD, t, fmi=3))
+    b = _evaluate(ROAD, t, seed=12.0)
+    assert np.max(np.abs(a[0] - b[0])) > 0.5 * ROAD.total_rms
+    rms = [np.sqrt(np.mean(x[0, :-1] ** 2)) for x in (a, b)]    # one whole period
+    assert rms == pytest.approx([ROAD.total_rms] * 2, rel=1e-12)
+
+
+@pytest.mark.parametrize("values, message", [
+    ({"road_class": 2.5}, "road_class must be an integer 1..8"),
+    ({"road_class": 9.0}, "outside its bounds"),
+    ({"speed": 0.0}, "speed > 0 required"),
+    ({"dn": 0.0}, "dn > 0 required"),
+    ({"n_min": 0.3, "n_max": 0.2}, "0 < n_min <= n_max required"),
+    ({"n_min": 0.51, "n_max": 0.59, "dn": 0.1}, "no line k dn"),
+    ({"dn": 0.002}, "too many lines: .* must not exceed 300, the line slots of BaseRoad"),
+    ({"n_min": 0.01, "n_max": 3.01, "dn": 0.01}, "must not exceed 300"),
+    ({"seed": 1.5}, "seed must be an integer"),
+    ({"seed": -1.0}, "outside its bounds"),
+])
+def test_road_source_refuses_bad_parameters(values, message):
+    lf = F.open_fmu(FMUS / "BaseRoad.fmu", "cs")
+    inst = F.instantiate(lf, "cs", "road")
+    try:
+        with pytest.raises(F.FMUError, match=message):
+            F.initialize(inst, lf, values)
+    finally:
+        inst.freeInstance()
+
+
+def test_road_source_takes_its_maximum_and_the_harness_says_when_a_road_does_not_fit():
+    """ROAD_LINES is the FMU's own maximum: a road of exactly 300 lines runs (and is the
+    harness road), 301 are refused by base_source, with what to do, before any FMU."""
+    full = ex.ISO8608Road("B", 10.0, n_min=0.01, n_max=3.0, dn=0.01, seed=2)
+    assert full.frequencies_hz.size == ROAD_LINES == 300
+    t = np.linspace(0.0, 2.0, 201)
+    got, want = _evaluate(full, t), full.derivatives(t, 2)
+    assert np.max(np.abs(got - want) / np.max(np.abs(want), axis=1)[:, None]) <= 1e-12
+    over = ex.ISO8608Road("B", 10.0, n_min=0.01, n_max=3.01, dn=0.01)
+    with pytest.raises(AssemblyError, match="301 lines.*at most 300: use a larger dn"):
+        base_source(over)
+    with pytest.raises(AssemblyError, match="stitched-external"):
+        base_source(ex.ISO8608Road("C", 20.0))      # the harness default: dn = 0.002
 
 
 def test_too_many_lines_is_a_clear_error():

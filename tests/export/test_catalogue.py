@@ -21,7 +21,8 @@ FIVE = {"parallel": ("ParallelMount", "QuarterCarParallel", "TwoMassQuarterCarPa
         "typeIII": ("ExtendedSeriesTypeIII", "QuarterCarTypeIII", None, None)}
 PKG = package.DEFAULT_PACKAGE
 SOURCES = {"sine": "BaseExcitation", "multisine": "BaseMultisine", "random": "BaseRandom",
-           "logChirp": "BaseLogChirp", "linearChirp": "BaseLinearChirp", "pulse": "BasePulse"}
+           "logChirp": "BaseLogChirp", "linearChirp": "BaseLinearChirp", "pulse": "BasePulse",
+           "road": "BaseRoad"}
 
 
 @pytest.fixture
@@ -111,7 +112,7 @@ def test_the_manifest_lists_exactly_the_library_mounts_with_their_fmus():
 
 @pytest.mark.parametrize("path", ["SeriesMount.fmu", "fmi3/QuarterCarTypeIII.fmu", "Body.fmu",
                                   "fmi3/RigSeries.fmu", "BaseMultisine.fmu",
-                                  "fmi3/BasePulse.fmu"])
+                                  "fmi3/BasePulse.fmu", "fmi3/BaseRoad.fmu"])
 def test_the_model_description_carries_the_same_declaration(path):
     fmu = package.DEFAULT_OUT / path
     manifest = json.loads((package.DEFAULT_OUT / "manifest.json").read_text())

@@ -526,6 +526,29 @@ def test_base_excitation_is_an_exact_sine():
         env * 0.02 * math.sin(2 * math.pi * 3.0 * t + 0.4), rel=1e-12)
 
 
+def test_road_source_is_what_its_generator_writes():
+    """Sources.RoadLines and FMUs.BaseRoad are written by modelica/generate_base_road.py
+    (the exporter takes no arrays or loops): the checked-in text is the script's, so a
+    change to either goes through the script; and the jump-ahead multipliers it writes
+    are 16807^j mod (2^31 - 1), split at 2^16: 10,000 states from seed + 1 to x_0, o
+    states from x_0 to the start of the block of lines o + 1..o + 25."""
+    import importlib.util
+    spec = importlib.util.spec_from_file_location(
+        "generate_base_road", LIBRARY.parent / "generate_base_road.py")
+    gen = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(gen)
+    for path, text in gen.texts().items():
+        assert path.read_text() == text, (f"{path.name} is not what modelica/"
+                                          "generate_base_road.py writes: run it")
+    road = (LIBRARY / "FMUs" / "BaseRoad.mo").read_text()
+    hi, lo = divmod(pow(16807, 10_000, 2**31 - 1), 2**16)
+    assert f"x0(unit=\"1\") = mod(mod((seed + 1)*{hi}, M_lcg)*65536 + (seed + 1)*{lo}, M_lcg)" in road
+    assert 'xs0(unit="1") = x0 ' in road
+    for b, o in enumerate(range(gen.SLOTS, gen.LINES, gen.SLOTS), 1):
+        hi, lo = divmod(pow(16807, o, 2**31 - 1), 2**16)
+        assert f"xs{b}(unit=\"1\") = mod(mod(x0*{hi}, M_lcg)*65536 + x0*{lo}, M_lcg)" in road
+
+
 def test_static_stiffness():
     """k(0): K parallel, 0 series and type I, K Kd/(K + Kd) types II and III (limit w -> 0)."""
     w = 2 * math.pi * 1e-6

@@ -49,6 +49,7 @@
 #include "fmi3FunctionTypes.h"
 
 #define MAXV 512     /* variables per group (BaseRandom: 390 parameters) */
+#define MAXP 4096    /* parameters and calculated parameters (BaseRoad: 1886) */
 #define MAXJAC 16    /* Jacobian points */
 #define MAXREPLAY 64 /* replayed steps */
 
@@ -81,7 +82,7 @@ typedef struct {
 typedef struct {
     char name[256], library[2048], token[256];
     int version, np, nu, ny, nx, nxd, inorder, outorder, njac, jac[MAXJAC], snap, replay, n, rows;
-    unsigned pvr[MAXV], uvr[MAXV], yvr[MAXV], xvr[MAXV], dxvr[MAXV];
+    unsigned pvr[MAXP], uvr[MAXV], yvr[MAXV], xvr[MAXV], dxvr[MAXV];
     double tol, *grid;   /* (n + 1) rows of 1 + 3 nu: t, u, du, ddu */
 } Job;
 
@@ -340,7 +341,8 @@ static int replay(Fmu *f, const Job *j, void *s, const double *rec, const char *
 static int run_cs(Fmu *f, const Job *j) {
     static double rec[MAXREPLAY * 2 * MAXV];
     static double J[2 * MAXV * MAXV];
-    double p[MAXV], y[MAXV], dy[MAXV] = {0};
+    static double p[MAXP];
+    double y[MAXV], dy[MAXV] = {0};
     unsigned kn[2 * MAXV];   /* knowns: inputs, then states */
     void *s = NULL, *copy = NULL;
     int k, nkn = j->nu + j->nx, last = j->snap + j->replay - 1;
@@ -454,7 +456,8 @@ static int parse(Job *j, char *line) {
     static const char *groups[] = {"parameters", "inputs", "outputs", "states", "derivatives"};
     unsigned *vrs[] = {j->pvr, j->uvr, j->yvr, j->xvr, j->dxvr};
     int *counts[] = {&j->np, &j->nu, &j->ny, &j->nx, &j->nxd};
-    char *key = strtok(line, " \t\r\n"), *rest, *tok[1 + 3 * MAXV];
+    static char *tok[1 + MAXP];   /* MAXP > 3 MAXV: a jacobian/input row fits too */
+    char *key = strtok(line, " \t\r\n"), *rest;
     int g, i, n = 0;
     if (!key || key[0] == '#') return 0;
     if (!strcmp(key, "run")) return 1;
@@ -467,12 +470,13 @@ static int parse(Job *j, char *line) {
     }
     if (!strcmp(key, "library")) return snprintf(j->library, sizeof j->library, "%s", rest) < 0;
     if (!strcmp(key, "token")) return snprintf(j->token, sizeof j->token, "%s", rest) < 0;
-    for (tok[0] = strtok(rest, " \t"); tok[n] && ++n < 1 + 3 * MAXV;) tok[n] = strtok(NULL, " \t");
+    for (tok[0] = strtok(rest, " \t"); tok[n] && ++n < 1 + MAXP;) tok[n] = strtok(NULL, " \t");
     if (n == 0) return -1;
     for (g = 0; g < 5; g++) {
         if (strcmp(key, groups[g])) continue;
         *counts[g] = atoi(tok[0]);
-        if (*counts[g] < 0 || *counts[g] > MAXV || n != *counts[g] + 1) return -1;
+        if (*counts[g] < 0 || *counts[g] > (g == 0 ? MAXP : MAXV) || n != *counts[g] + 1)
+            return -1;
         for (i = 0; i < *counts[g]; i++) vrs[g][i] = (unsigned)strtoul(tok[i + 1], NULL, 10);
         return 0;
     }

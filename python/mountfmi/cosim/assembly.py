@@ -38,7 +38,7 @@ from ..parameters import any_mount, check as check_parameters
 
 __all__ = ["AssemblyError", "Component", "Connection", "ExternalInput", "Assembly",
            "FMUInfo", "fmu_info", "quarter_car", "default_fmu_dir", "base_source",
-           "SOURCE_LINES", "SOURCE_ENVELOPE"]
+           "SOURCE_LINES", "ROAD_LINES", "SOURCE_ENVELOPE"]
 
 
 class AssemblyError(ValueError):
@@ -412,6 +412,10 @@ class Assembly:
 
 #: Lines each line-spectrum source FMU takes (its fixed set of scalar parameters).
 SOURCE_LINES = {"multisine": 32, "random": 128}
+#: Lines the road source FMU (BaseRoad, its line slots) makes at most.
+ROAD_LINES = 300
+#: ISO 8608 classes A..H as the road source's road_class 1..8
+_ROAD_CLASS = {c: float(i + 1) for i, c in enumerate("ABCDEFGH")}
 
 
 def base_source(signal) -> tuple[str, dict]:
@@ -423,10 +427,11 @@ def base_source(signal) -> tuple[str, dict]:
     The wrappers map onto the envelope every source shares (Sources.PartialBaseMotion):
     Repeated(period) of Faded(fade_in from 0, t_off, fade_out) of Shifted(delay) of the
     signal, each optional and in that order; Tabulated and Slot stand for what they hold.
-    A multisine goes to the multisine source when it fits in its 32 lines, else to the
-    random one (128), which makes the random-phase signals (band-limited random, ISO 8608
-    road) of any size up to 128 lines. Anything else is an AssemblyError saying what
-    the source FMUs cannot make.
+    An ISO 8608 road goes to the road source (class, speed, band and seed: the FMU makes
+    its up to 300 lines itself, with the same phases). A multisine goes to the multisine
+    source when it fits in its 32 lines, else to the random one (128), which makes the
+    band-limited random signal of any size up to 128 lines. Anything else is an
+    AssemblyError saying what the source FMUs cannot make.
     """
     from .. import excitation as ex
     what = type(signal).__name__
@@ -464,11 +469,24 @@ def base_source(signal) -> tuple[str, dict]:
         return "pulse", {"amplitude": float(sig.amplitude),
                          "contact_time": float(sig.contact_time), "start": float(sig.start),
                          **env}
+    if isinstance(sig, ex.ISO8608Road):
+        n = sig.frequencies_hz.size
+        if n > ROAD_LINES:
+            raise AssemblyError(
+                f"ISO8608Road has {n} lines; the road source FMU (BaseRoad) makes at most "
+                f"{ROAD_LINES}: use a larger dn (at least "
+                f"{(sig.n_max - sig.n_min) / (ROAD_LINES - 1):.3g} cycles/m for "
+                f"{sig.n_min:g}..{sig.n_max:g}), a narrower band or "
+                "assembly='stitched-external'")
+        return "road", {"road_class": _ROAD_CLASS[sig.road_class], "speed": float(sig.speed_mps),
+                        "seed": float(sig.seed), "n_min": float(sig.n_min),
+                        "n_max": float(sig.n_max), "dn": float(sig.dn),
+                        "waviness": float(sig.waviness), **env}
     if all(hasattr(sig, a) for a in ("frequencies_hz", "amplitudes", "phases")):
         f = np.asarray(sig.frequencies_hz, float)
         amp = np.asarray(sig.amplitudes, float)
         ph = np.asarray(sig.phases, float)
-        random = isinstance(sig, (ex.BandLimitedRandom, ex.ISO8608Road))
+        random = isinstance(sig, ex.BandLimitedRandom)
         kind = next((k for k, n in SOURCE_LINES.items() if f.size <= n
                      and not (random and k == "multisine")), None)
         if kind is None:

@@ -35,7 +35,7 @@ ROLES = MOUNT_ROLES + SHARED_ROLES
 _KEYS = ("mount", "role", "inputDerivatives", "signal")
 #: The base-motion signals a baseExcitation source can declare (`signal=`), the names
 #: mountfmi.mounts and the stitched assembly look them up by.
-SIGNALS = ("sine", "multisine", "random", "logChirp", "linearChirp", "pulse")
+SIGNALS = ("sine", "multisine", "random", "logChirp", "linearChirp", "pulse", "road")
 _SHORT_NAME = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")
 
 
