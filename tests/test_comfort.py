@@ -12,17 +12,20 @@
 * the FMU driven by a generated ISO 8608 road in the time domain (co-simulation master,
   exact input derivatives) against the line sum (Parseval over one road period, 1e-3)
   and the exact integral (5 %: a finite record of a line spectrum with 0.2 Hz spacing);
+  the same road made by the road source FMU (BaseRoad) gives the same run;
 * the road's time-signal PSD against the ISO 8608 formula is tested in
   tests/test_excitation.py::test_iso8608_welch_matches_formula (not repeated here).
 """
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
 from scipy import linalg, signal
 
 from mountfmi import comfort, fmu, twomass
-from mountfmi.excitation import ISO8608_GD0, ISO8608Road
+from mountfmi.cosim.assembly import AssemblyError
+from mountfmi.excitation import ISO8608_GD0, ISO8608Road, Sine
 from test_twomass import two_mass_fmus
 
 # ISO 2631-1:1997 Table 3, Wk, factors x 1000, at the nominal band centres [Hz]
@@ -168,3 +171,29 @@ def test_time_domain_equals_frequency_domain(fmus, mount):
         assert getattr(td, name) == pytest.approx(getattr(lines, name), rel=1e-3), name
         # a finite line spectrum (df = 0.2 Hz) against the continuous PSD
         assert getattr(td, name) == pytest.approx(getattr(exact, name), rel=0.05), name
+
+
+def test_the_road_source_fmu_drives_the_car_with_the_same_road(fmus):
+    """simulate_road(road_fmu=BaseRoad.fmu): the road is a second FMU of the co-simulation
+    (its s, v into s_road, v_road), made from class, speed, band and seed: the car's
+    outputs are those of the harness road as an external input to 1e-6 of each range
+    (measured 1.3e-7: the two ways of following the road over a 1 ms step, the exact
+    Taylor polynomial of the harness road and the cubic through the source FMU's s, v
+    and output derivatives, differ by (w h)^4 terms of its 57 Hz lines: 5e-10 at a quarter
+    of the step), the metrics to
+    1e-6; a signal that is not a road is refused."""
+    road = ISO8608Road("C", 20.0, dn=0.01, seed=1)
+    car = fmus[twomass.fmu_name("typeII")]
+    road_fmu = Path(__file__).resolve().parents[1] / "fmus" / "BaseRoad.fmu"
+    t, ext, window = comfort.simulate_road(car, road, settle=8.0, periods=1, step=1e-3)
+    t2, own, window2 = comfort.simulate_road(car, road, settle=8.0, periods=1, step=1e-3,
+                                             road_fmu=road_fmu)
+    assert np.array_equal(t, t2) and window == window2
+    for name in ext:
+        span = np.ptp(ext[name])
+        assert np.max(np.abs(own[name] - ext[name])) <= 1e-6 * span, name
+    a, b = comfort.time_metrics(t, ext, window), comfort.time_metrics(t2, own, window2)
+    for name in METRICS:
+        assert getattr(b, name) == pytest.approx(getattr(a, name), rel=1e-6), name
+    with pytest.raises(AssemblyError, match="Sine is not one"):
+        comfort.simulate_road(car, Sine(1e-3, 1.0), road_fmu=road_fmu)

@@ -35,7 +35,8 @@ RMS responses (all linear, road displacement R -> output Y with H(f) = Y/R):
   period its steady-state response has exactly sigma^2 = sum |H(f_k)|^2 A_k^2 / 2 (a
   Riemann sum of the integral above, with df = dn v).
 * time domain: the FMU driven by the generated road (`simulate_road`, through the
-  co-simulation master with exact input derivatives), transient discarded, the record
+  co-simulation master with exact input derivatives; or by the road source FMU BaseRoad
+  making the same road), transient discarded, the record
   weighted by Wk in the time domain (`weight_signal`: the state-space Wk filter
   discretised with a first-order hold, exact for piecewise-linear input), the mean
   removed (the series mount and type I have a free drift mode that leaves an offset),
@@ -328,21 +329,38 @@ def time_metrics(t, values: Mapping[str, np.ndarray], window: tuple, M: float = 
 
 def simulate_road(fmu_path, road, params: Optional[Mapping[str, float]] = None,
                   settle: float = 10.0, periods: int = 1, step: float = 1e-3,
-                  outputs: Sequence[str] = ("a_body", "travel", "f_tyre", "s_body")):
+                  outputs: Sequence[str] = ("a_body", "travel", "f_tyre", "s_body"),
+                  road_fmu=None):
     """Run a two-mass FMU (Co-Simulation) on the generated road through the
     co-simulation master: s_road is an external input with the signal's exact
-    derivatives (v_road follows from the FMU's input-derivative declaration).
+    derivatives (v_road follows from the FMU's input-derivative declaration), or, with
+    `road_fmu` (the road source FMU, e.g. fmus/BaseRoad.fmu), the output s, v of that FMU
+    making the same road from its class, speed, band and seed (two FMUs: the road is
+    then part of the co-simulation, as an importer without the harness would run it).
 
     Returns (t, {output: array}, window) with window = (settle, settle + periods P),
     P the road period; the record is sampled every `step` from 0.
     """
-    from .cosim.assembly import Assembly, Component, ExternalInput
+    from .cosim.assembly import (Assembly, AssemblyError, Component, Connection,
+                                 ExternalInput, SOURCE_ENVELOPE, base_source)
     from .cosim.master import Master
 
     period = road.period
     stop = settle + periods * period
-    asm = Assembly([Component("car", fmu_path, dict(params or {}))], [],
-                   [ExternalInput("car.s_road", road)])
-    with Master(asm, step=step) as m:
+    car = Component("car", fmu_path, dict(params or {}))
+    options: dict = {}
+    if road_fmu is None:
+        asm = Assembly([car], [], [ExternalInput("car.s_road", road)])
+    else:
+        # the road steps first: the car's s_road, v_road follow the cubic through the road
+        # FMU's s, v and their exact output derivatives v, a (held constant otherwise)
+        options["extrapolation"] = "max"
+        kind, values = base_source(road)
+        if kind != "road":
+            raise AssemblyError(f"road_fmu makes an ISO 8608 road; {type(road).__name__} is "
+                                "not one (pass it without road_fmu)")
+        asm = Assembly([Component("road", road_fmu, {**SOURCE_ENVELOPE, **values}), car],
+                       [Connection("road.s", "car.s_road"), Connection("road.v", "car.v_road")])
+    with Master(asm, step=step, **options) as m:
         res = m.run(stop, record=[f"car.{o}" for o in outputs])
     return res.t, {o: res[f"car.{o}"] for o in outputs}, (settle, stop)
