@@ -197,9 +197,9 @@ def test_road_source_has_the_psd_and_phases_of_its_class_and_seed():
     """One period of the road (n = 1024 samples over 5 s: line i on FFT bin k = k_min +
     i - 1 exactly): the one-sided periodogram 2 |X_k|^2 / df of the FMU's s is the ISO
     8608 class formula Gd(n) = 256e-6 (n/0.1)^-2 m^3 (class C) as a time PSD Gd(f/v)/v,
-    computed here, to 1e-9 (measured 1e-13); the phases are 2 pi x_i / M of the
-    Park-Miller states computed here in integers, to 1e-9 rad; the other bins are empty
-    to 1e-12 of the largest line."""
+    computed here, to 1e-9 (measured 2.3e-13); the phases are 2 pi x_i / M of the
+    Park-Miller states computed here in integers, to 1e-9 rad (2.2e-13); the other bins
+    are empty to 1e-12 of the largest line (8e-16)."""
     v, dn, n = 20.0, 0.01, 1024
     period = 1.0 / (dn * v)
     t = np.arange(n) * period / n
