@@ -218,6 +218,24 @@ def test_road_source_has_the_psd_and_phases_of_its_class_and_seed():
     assert np.max(np.abs(X[off])) < 1e-12 * np.max(np.abs(X[k]))
 
 
+@pytest.mark.parametrize("fmi", [2, 3])
+@pytest.mark.parametrize("seed", [0, 11, 2147483645])
+def test_road_generator_states_are_the_exact_integers(fmi, seed):
+    """The generator states of all 300 slots (calculated parameters l<b>.x<j>, read after
+    initialization) are exactly the Park-Miller integers run here: mod and floor of
+    integers below 2^48 are exact in IEEE double (tests/platforms: the same bits on
+    Windows and aarch64)."""
+    kind, values = base_source(ex.ISO8608Road("C", 20.0, dn=0.01, seed=seed))
+    lf, inst = _me(mounts.catalogue(FMUS).source(kind), {**SOURCE_ENVELOPE, **values}, fmi)
+    try:
+        names = [f"l{i // 25}.x{i % 25 + 1}" for i in range(ROAD_LINES)]
+        got = inst.getReal([lf.vr[n] for n in names])
+    finally:
+        inst.terminate()
+        inst.freeInstance()
+    assert list(got) == _park_miller(seed, ROAD_LINES).tolist()
+
+
 def test_road_source_is_reproducible_and_seeded():
     """Same seed: the same bits in a second instance and in the FMI 3 FMU; another seed:
     another road with the same lines (so the same RMS over a period, sum A^2 / 2, to
