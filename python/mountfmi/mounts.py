@@ -386,7 +386,7 @@ class Catalogue:
         self.entries = dict(data.get("fmi3_models" if fmi_version == 3 else "models") or {})
         self.roles = {r: (data.get("roles") or {}).get(r) for r in SHARED_ROLES}
         #: the base-motion sources by signal (the manifest's "sources": sine, multisine,
-        #: random, logChirp, linearChirp, pulse -> FMU identifier)
+        #: random, logChirp, linearChirp, pulse, road -> FMU identifier)
         self.sources = dict(data.get("sources") or {})
         self.mounts = {n: Mount(self, n, e) for n, e in (data.get("mounts") or {}).items()}
         self._param_cache: dict = {}
