@@ -32,10 +32,10 @@ __all__ = ["ROLES", "MOUNT_ROLES", "SHARED_ROLES", "INTERFACES", "Interface", "D
 MOUNT_ROLES = ("forceElement", "quarterCar", "twoMassQuarterCar", "rig")
 SHARED_ROLES = ("body", "baseExcitation")
 ROLES = MOUNT_ROLES + SHARED_ROLES
-_KEYS = ("mount", "role", "inputDerivatives", "signal")
+_KEYS = ("mount", "role", "inputDerivatives", "signal", "table")
 #: The base-motion signals a baseExcitation source can declare (`signal=`), the names
 #: mountfmi.mounts and the stitched assembly look them up by.
-SIGNALS = ("sine", "multisine", "random", "logChirp", "linearChirp", "pulse")
+SIGNALS = ("sine", "multisine", "random", "logChirp", "linearChirp", "pulse", "table")
 _SHORT_NAME = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")
 
 
@@ -217,7 +217,8 @@ def check_interface(decl: Declaration, explicit, catalogue: Catalogue | None = N
     """Raise ModelicaError when the built class does not have its role's interface, or
     (force element) one of its parameters is named like a parameter of the body."""
     itf = INTERFACES[decl.role]
-    inputs = [v.name for v in explicit.inputs]
+    hidden = set(explicit.table["inputs"]) if getattr(explicit, "table", None) else set()
+    inputs = [v.name for v in explicit.inputs if v.name not in hidden]   # FMU inputs
     outputs = {v.name for v, _ in explicit.outputs}
     params = [v.name for v in explicit.parameters]
     missing = ([f"input {n}" for n in itf.inputs if n not in inputs]

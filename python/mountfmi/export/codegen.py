@@ -110,6 +110,30 @@ def _wrapper(f: ca.Function, c_name: str, args: str, call_args: list[str], outs:
     return "\n".join(lines)
 
 
+def _hidden_inputs(m: ExplicitModel) -> list[str]:
+    return list(m.table["inputs"]) if getattr(m, "table", None) else []
+
+
+def _table_function(m: ExplicitModel) -> ca.Function | None:
+    """mf_cas_targ(p, t) = [tau; dtau/dt]: where the runtime evaluates the table's
+    spline (the local named by __MountFMI(table(argument=...)), a function of p and t
+    only, so it never depends on the values it selects)."""
+    if not getattr(m, "table", None):
+        return None
+    name = m.table["argument"]
+    expr = next((e for v, e in m.locals if v.name == name), None)
+    if expr is None:
+        raise ValueError(f"{m.name}: the table argument {name} was eliminated (no local)")
+    free = {s.name() for s in ca.symvar(expr)} - {s.name() for s in ca.symvar(m.p)} - {m.t.name()}
+    if free:
+        raise ValueError(f"{m.name}: the table argument {name} depends on {sorted(free)}; "
+                         "it may depend on parameters and time only")
+    nu, hidden = len(m.inputs), _hidden_inputs(m)
+    if [v.name for v in m.inputs[nu - 3:]] != hidden:
+        raise ValueError(f"{m.name}: the table's inputs must be the last three inputs")
+    return ca.Function("mf_cas_targ", [m.p, m.t], [ca.vertcat(expr, ca.jacobian(expr, m.t))])
+
+
 def variable_table(m: ExplicitModel) -> list[VariableEntry]:
     """Value references in one table: parameters, calculated parameters, inputs,
     outputs, states, derivatives, locals."""
@@ -123,7 +147,10 @@ def variable_table(m: ExplicitModel) -> list[VariableEntry]:
     for v, _ in calc:
         rows.append(VariableEntry(v.name, "calculatedParameter", local_index[id(v)],
                                   v.description, v.unit))
+    hidden = _hidden_inputs(m)
     for i, v in enumerate(m.inputs):
+        if v.name in hidden:
+            continue  # filled by the runtime from the table, not a variable of the FMU
         start = float(v.start) if isinstance(v.start, float) else 0.0
         rows.append(VariableEntry(v.name, "input", i, v.description, v.unit, start, v.min, v.max))
     for i, (v, _) in enumerate(m.outputs):
@@ -178,14 +205,15 @@ def _model_c(m: ExplicitModel, identifier: str, rows: list[VariableEntry], guid:
     """model.c; with time_row (FMI 3) the variable table ends with the independent
     variable `time` (MF_TIME, vr = len(rows)), which FMI 2 leaves implicit."""
     funcs, _ = _functions(m)
+    f_targ = _table_function(m)
     cg = ca.CodeGenerator("mf_casadi", {"with_header": False, "casadi_real": "double",
                                         "casadi_int": "long long int", "main": False,
                                         "verbose": False, "mex": False})
-    for f in funcs:
+    for f in funcs + ([f_targ] if f_targ else []):
         cg.add(f)
     cas = cg.dump()
     # CasADi declares its functions extern; keep them private to this shared library.
-    for f in funcs:
+    for f in funcs + ([f_targ] if f_targ else []):
         cas = cas.replace(f"CASADI_SYMBOL_EXPORT int {f.name()}(", f"static int {f.name()}(")
     cas, _ = deterministic_math(cas)
     f_eval, f_jac, f_check, f_start, f_dydt = funcs
@@ -219,6 +247,8 @@ def _model_c(m: ExplicitModel, identifier: str, rows: list[VariableEntry], guid:
         _wrapper(f_dydt, "mf_dydt",
                  "const double *p, double t, const double *x, const double *u, double *dy",
                  ["p", "&t", "x", "u"], ["dy"]),
+        *([_wrapper(f_targ, "mf_targ", "const double *p, double t, double *tau", ["p", "&t"],
+                    ["tau"])] if f_targ else []),
         "",
         "static const mf_variable mf_vars[] = {",
     ]
@@ -248,6 +278,8 @@ def _model_c(m: ExplicitModel, identifier: str, rows: list[VariableEntry], guid:
         f"    {_fmt(exp.get('StartTime', 0.0))}, {_fmt(exp.get('StopTime', 1.0))}, "
         f"{_fmt(exp.get('Tolerance', 1e-8))}, {_fmt(exp.get('Interval', 1e-3))},",
         "    mf_dydt,",
+        (f"    {_c_string(m.table['file'])}, {len(m.inputs) - 3}, mf_targ,  /* table: mf_table.c */"
+         if f_targ else "    NULL, 0, NULL,  /* no table */"),
         "};",
         "",
     ]
@@ -260,7 +292,8 @@ def _dependencies(m: ExplicitModel, rows: list[VariableEntry], sparsity: ca.Spar
     dense = np.array(ca.DM(sparsity, 1)) != 0
     state_idx = {r.index: i + 1 for i, r in enumerate(rows) if r.kind == "state"}
     input_idx = {r.index: i + 1 for i, r in enumerate(rows) if r.kind == "input"}
-    cols = [state_idx[j] for j in range(nx)] + [input_idx[j] for j in range(nu)]
+    # a table's inputs are no variables (None): the runtime fills them from time
+    cols = [state_idx[j] for j in range(nx)] + [input_idx.get(j) for j in range(nu)]
     deps = {}
     for i, r in enumerate(rows):
         if r.kind == "derivative":
@@ -269,7 +302,8 @@ def _dependencies(m: ExplicitModel, rows: list[VariableEntry], sparsity: ca.Spar
             row = nx + r.index
         else:
             continue
-        deps[i + 1] = sorted(cols[c] for c in range(nx + nu) if dense[row, c])
+        deps[i + 1] = sorted(cols[c] for c in range(nx + nu) if dense[row, c]
+                             and cols[c] is not None)
     return deps
 
 

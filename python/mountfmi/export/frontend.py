@@ -66,6 +66,7 @@ class FlatModel:
     input_derivatives: dict[str, str]  # input name -> name of the input that is its der()
     experiment: dict[str, float]
     info: str
+    table: dict | None = None  # __MountFMI(table(...)), see _table()
 
     def of_kind(self, *kinds: str) -> list[Variable]:
         return [v for v in self.variables.values() if v.kind in kinds]
@@ -79,7 +80,23 @@ def load_library(path: str | Path) -> mast.Tree:
     path = Path(path)
     if not (path / "package.mo").is_file():
         raise ModelicaError(f"{path} is not a Modelica package folder (no package.mo)")
-    return _parse_folder(path)
+    tree = _parse_folder(path)
+    tree.mountfmi_root = path.resolve()   # resolves modelica://<package>/... (resource_text)
+    return tree
+
+
+def resource_text(tree: mast.Tree, uri: str) -> str:
+    """The text of the library file `modelica://<top package>/<path>` (e.g. a table's
+    default data), from the folder load_library read the tree from."""
+    root = getattr(tree, "mountfmi_root", None)
+    m = re.fullmatch(r"modelica://([A-Za-z_][A-Za-z0-9_]*)/(.+)", uri)
+    if root is None or m is None or m.group(1) != root.name:
+        raise ModelicaError(f"cannot resolve {uri!r}: not a modelica://"
+                            f"{getattr(root, 'name', '<library>')}/... file of the library")
+    path = (root / m.group(2)).resolve()
+    if root not in path.parents or not path.is_file():
+        raise ModelicaError(f"{uri} does not name a file in {root}")
+    return path.read_text()
 
 
 def _parse_folder(path: Path) -> mast.Tree:
@@ -409,6 +426,7 @@ def flatten(tree: mast.Tree, name: str, fix_scoping: bool = True) -> FlatModel:
             if n not in variables or variables[n].kind != "input":
                 raise ModelicaError(f"{name}: __MountFMI(inputDerivatives({k} = {v})) names "
                                     f"{n}, which is not an input of the class")
+    table = _table(name, vendor.get("table"), variables)
     exp = ann.get("experiment", {}) or {}
     experiment = {k: float(v) for k, v in exp.items() if isinstance(v, (int, float))}
     doc = ann.get("Documentation", {}) or {}
@@ -417,7 +435,44 @@ def flatten(tree: mast.Tree, name: str, fix_scoping: bool = True) -> FlatModel:
         derivatives=convert.derivatives, equations=equations, equation_text=texts,
         asserts=asserts, input_derivatives=input_derivatives, experiment=experiment,
         info=str(doc.get("info", "")) if isinstance(doc, dict) else "",
+        table=table,
     )
+
+
+_TABLE_KEYS = ("file", "default", "argument", "value", "first", "second")
+
+
+def _table(name: str, ann, variables: dict) -> dict | None:
+    """`__MountFMI(table(file="table.csv", default="modelica://...", argument=tau,
+    value=s, first=ds, second=dds))`: a table the FMU's runtime reads from
+    resources/<file> (shipped: the library file `default`) and whose natural cubic spline
+    it writes, at the local `argument`, into the inputs `value`, `first`, `second` (its
+    value and first two derivatives) before every evaluation.  Those inputs are not
+    variables of the FMU; the class stays plain Modelica (another tool sees inputs).
+    Returns {"file", "default", "argument", "inputs": [value, first, second]}."""
+    if ann is None:
+        return None
+    where = f"{name}: __MountFMI(table(...))"
+    if not isinstance(ann, dict) or sorted(ann) != sorted(_TABLE_KEYS):
+        got = ", ".join(sorted(ann)) if isinstance(ann, dict) else repr(ann)
+        raise ModelicaError(f"{where} needs exactly {', '.join(_TABLE_KEYS)} (got {got})")
+    for k in ("file", "default"):
+        if not isinstance(ann[k], str) or not ann[k]:
+            raise ModelicaError(f"{where}: {k} must be a non-empty string")
+    if not re.fullmatch(r"[A-Za-z0-9_.-]+", ann["file"]):
+        raise ModelicaError(f"{where}: file={ann['file']!r} must be a plain file name")
+    if not ann["default"].startswith("modelica://"):
+        raise ModelicaError(f"{where}: default={ann['default']!r} must be a modelica:// URI")
+    arg = str(ann["argument"])
+    if arg not in variables or variables[arg].kind != "local":
+        raise ModelicaError(f"{where}: argument={arg} is not a local variable of the class")
+    inputs = [str(ann[k]) for k in ("value", "first", "second")]
+    for n in inputs:
+        if n not in variables or variables[n].kind != "input":
+            raise ModelicaError(f"{where}: {n} is not an input of the class")
+    if len(set(inputs)) != 3:
+        raise ModelicaError(f"{where}: value, first and second must be three different inputs")
+    return {"file": ann["file"], "default": ann["default"], "argument": arg, "inputs": inputs}
 
 
 def _safe_name(eq) -> str:

@@ -92,7 +92,7 @@ def _hash_files(paths: list[Path], root: Path) -> str:
 def library_hash(library: Path = DEFAULT_LIBRARY) -> str:
     library = Path(library)
     return _hash_files([p for p in library.rglob("*") if p.is_file()
-                        and p.suffix in (".mo", ".order")], library)
+                        and p.suffix in (".mo", ".order", ".csv")], library)
 
 
 def exporter_hash() -> str:
@@ -142,7 +142,11 @@ def parse_fmi_versions(spec) -> tuple[int, ...]:
 def _explicit(name: str, tree) -> structure.ExplicitModel:
     try:
         flat = frontend.flatten(tree, name)
-        return structure.reduce(flat)
+        explicit = structure.reduce(flat)
+        if explicit.table:   # shipped as resources/<file>, which users replace
+            explicit.table["resources"] = {
+                explicit.table["file"]: frontend.resource_text(tree, explicit.table["default"])}
+        return explicit
     except frontend.ModelicaError as exc:
         raise BuildError(f"{name}: {exc}") from exc
 
@@ -363,6 +367,11 @@ def _zip(path: Path, entries: dict[str, bytes]) -> None:
     os.replace(tmp, path)  # never leave a half-written FMU behind
 
 
+def _resources(explicit: structure.ExplicitModel) -> dict[str, str]:
+    """resources/ of the FMU: a table's default data (the runtime reads it there)."""
+    return dict(explicit.table["resources"]) if explicit.table else {}
+
+
 def _documentation(explicit: structure.ExplicitModel) -> str:
     info = explicit.info or f"<p>{explicit.description}</p>"
     return (f"<html><head><title>{explicit.name}</title></head><body>"
@@ -415,7 +424,8 @@ def _finish(prepared, out_dir: Path, extra_flags=(), targets=tuple(toolchain.TAR
                          f"{gen.fmi_version} binaries folder")
     with tempfile.TemporaryDirectory(prefix="mountfmi-build-") as tmp:
         entries = {"modelDescription.xml": gen.model_description.encode(),
-                   "documentation/index.html": _documentation(explicit).encode()}
+                   "documentation/index.html": _documentation(explicit).encode(),
+                   **{f"resources/{k}": v.encode() for k, v in _resources(explicit).items()}}
         entries.update(_compile(files, gen.model_identifier, Path(tmp), extra_flags,
                                 gen.fmi_version, targets))
         entries.update({f"sources/{k}": v.encode() for k, v in files.items()})
@@ -598,10 +608,11 @@ def check_fresh(fmu_dir: Path = DEFAULT_OUT, library: Path = DEFAULT_LIBRARY,
             continue
         stale = {}
         for prep in _prepare(name, tree, present, cat):
-            _, gen, _, files, _, described = prep
+            _, gen, explicit, files, _, described = prep
             v, path = gen.fmi_version, paths[gen.fmi_version]
             expected = {"modelDescription.xml": gen.model_description,
-                        **{f"sources/{k}": text for k, text in files.items()}}
+                        **{f"sources/{k}": text for k, text in files.items()},
+                        **{f"resources/{k}": text for k, text in _resources(explicit).items()}}
             with zipfile.ZipFile(path) as z:
                 names = set(z.namelist())
                 differ = [e for e, text in expected.items()

@@ -43,6 +43,7 @@ class ExplicitModel:
     locals: list[tuple[Variable, ca.SX]]  # includes calculated parameters (in p only)
     checks: list[tuple[ca.SX, str]]  # g(p) > 0 must hold
     input_derivatives: dict[str, str]
+    table: dict | None = None  # FlatModel.table: inputs the runtime fills from a table
 
     @property
     def p(self) -> ca.SX:
@@ -55,6 +56,14 @@ class ExplicitModel:
     @property
     def u(self) -> ca.SX:
         return ca.vertcat(*[v.sym for v in self.inputs]) if self.inputs else ca.SX(0, 1)
+
+
+def _inputs_in_order(model: FlatModel) -> list[Variable]:
+    """The inputs in declaration order, a table's three (value, first, second) last and
+    adjacent: the runtime fills them as u[nu - 3 ..]."""
+    hidden = model.table["inputs"] if model.table else []
+    return ([v for v in model.of_kind("input") if v.name not in hidden]
+            + [model.variables[n] for n in hidden])
 
 
 def _name(sym: ca.SX) -> str:
@@ -495,7 +504,7 @@ def reduce(model: FlatModel, seed: int = 20251013) -> ExplicitModel:
     return ExplicitModel(
         name=model.name, description=model.description, info=model.info,
         experiment=model.experiment, t=model.time, parameters=free,
-        inputs=model.of_kind("input"), states=state_vars, state_start=starts,
+        inputs=_inputs_in_order(model), states=state_vars, state_start=starts,
         derivatives=xdot, outputs=outputs, locals=locals_, checks=checks,
-        input_derivatives=model.input_derivatives,
+        input_derivatives=model.input_derivatives, table=model.table,
     )

@@ -118,14 +118,20 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
                               fmi2String fmuResourceLocation,
                               const fmi2CallbackFunctions *functions, fmi2Boolean visible,
                               fmi2Boolean loggingOn) {
-    (void)fmuResourceLocation;   /* the generated models need no resources */
+    mf_instance *inst;
     (void)visible;
     if (!functions) return NULL;  /* not even a logger to complain to */
-    return (fmi2Component)mf_instance_new(
+    inst = mf_instance_new(
         "fmi2Instantiate", instanceName,
         (mf_interface)fmuType,   /* same numbering; invalid values are reported inside */
         fmuGUID, emit2, (mf_generic_fn)functions->logger, functions->componentEnvironment,
         functions->allocateMemory, functions->freeMemory, loggingOn);
+    /* only models with a table read resources/ (a file: URI in FMI 2) */
+    if (inst && mf_table_load(inst, "fmi2Instantiate", fmuResourceLocation, 1) != MF_OK) {
+        mf_instance_free(inst);
+        return NULL;
+    }
+    return (fmi2Component)inst;
 }
 
 void fmi2FreeInstance(fmi2Component c) {

@@ -159,10 +159,17 @@ fmi3Status fmi3SetDebugLogging(fmi3Instance c, fmi3Boolean loggingOn, size_t nCa
 /* FMI 3 has no memory callbacks: the instance is allocated with calloc/free. */
 static fmi3Instance instantiate(const char *fn, fmi3String instanceName, mf_interface type,
                                 fmi3String token, fmi3Boolean loggingOn,
-                                fmi3InstanceEnvironment env, fmi3LogMessageCallback logMessage) {
-    return (fmi3Instance)mf_instance_new(fn, instanceName, type, token, emit3,
-                                         (mf_generic_fn)logMessage, env, calloc, free,
-                                         loggingOn ? 1 : 0);
+                                fmi3InstanceEnvironment env, fmi3LogMessageCallback logMessage,
+                                fmi3String resourcePath) {
+    mf_instance *inst = mf_instance_new(fn, instanceName, type, token, emit3,
+                                        (mf_generic_fn)logMessage, env, calloc, free,
+                                        loggingOn ? 1 : 0);
+    /* only models with a table read resources/ (a native path in FMI 3) */
+    if (inst && mf_table_load(inst, fn, resourcePath, 0) != MF_OK) {
+        mf_instance_free(inst);
+        return NULL;
+    }
+    return (fmi3Instance)inst;
 }
 
 /* A message before (or instead of) an instance exists. */
@@ -176,10 +183,10 @@ fmi3Instance fmi3InstantiateModelExchange(fmi3String instanceName, fmi3String in
                                           fmi3Boolean loggingOn,
                                           fmi3InstanceEnvironment instanceEnvironment,
                                           fmi3LogMessageCallback logMessage) {
-    (void)resourcePath;   /* the generated models need no resources */
     (void)visible;
     return instantiate("fmi3InstantiateModelExchange", instanceName, MF_MODEL_EXCHANGE,
-                       instantiationToken, loggingOn, instanceEnvironment, logMessage);
+                       instantiationToken, loggingOn, instanceEnvironment, logMessage,
+                       resourcePath);
 }
 
 fmi3Instance fmi3InstantiateCoSimulation(fmi3String instanceName, fmi3String instantiationToken,
@@ -191,7 +198,6 @@ fmi3Instance fmi3InstantiateCoSimulation(fmi3String instanceName, fmi3String ins
                                          fmi3InstanceEnvironment instanceEnvironment,
                                          fmi3LogMessageCallback logMessage,
                                          fmi3IntermediateUpdateCallback intermediateUpdate) {
-    (void)resourcePath;
     (void)visible;
     (void)earlyReturnAllowed;      /* never returns early: mightReturnEarlyFromDoStep = false */
     (void)requiredIntermediateVariables;
@@ -209,7 +215,8 @@ fmi3Instance fmi3InstantiateCoSimulation(fmi3String instanceName, fmi3String ins
         return NULL;
     }
     return instantiate("fmi3InstantiateCoSimulation", instanceName, MF_CO_SIMULATION,
-                       instantiationToken, loggingOn, instanceEnvironment, logMessage);
+                       instantiationToken, loggingOn, instanceEnvironment, logMessage,
+                       resourcePath);
 }
 
 fmi3Instance fmi3InstantiateScheduledExecution(fmi3String instanceName, fmi3String instantiationToken,

@@ -13,7 +13,8 @@ static int model_invalid(const mf_instance *tmp, const char *fn, const mf_model 
     int i;
     if (m->nx < 0 || m->nu < 0 || m->ny < 0 || m->np < 0 || m->nw < 0 || m->nvars < 0 ||
         (m->nvars > 0 && !m->vars) || !m->eval || !m->start || m->ncheck < 0 ||
-        (m->ncheck > 0 && !m->check) || !m->guid) {
+        (m->ncheck > 0 && !m->check) || !m->guid ||
+        (m->table_file && (!m->table_arg || m->table_u < 0 || m->table_u + 3 > m->nu))) {
         mf_log(tmp, MF_ERROR, MF_LOG_ERROR, "%s: MF_MODEL is inconsistent (sizes or functions)", fn);
         return 1;
     }
@@ -125,6 +126,8 @@ mf_instance *mf_instance_new(const char *fn, const char *instance_name, mf_inter
     memcpy(inst->name, instance_name, nname);
     inst->magic = MF_INSTANCE_MAGIC;
     inst->snapshots = NULL;
+    inst->table = NULL;
+    inst->ntable = 0;
     inst->model = m;
     inst->interface_type = type;
     inst->emit = emit;
@@ -179,6 +182,7 @@ void mf_instance_free(mf_instance *inst) {
     mf_snapshot_free_all(inst);   /* the standard: FreeInstance frees everything */
     inst->magic = 0;   /* best effort against a stale pointer; no substitute for the
                           importer not using an instance after FreeInstance */
+    if (inst->table) dealloc(inst->table);
     dealloc(inst->data);
     dealloc(inst->name);
     dealloc(inst);

@@ -56,6 +56,7 @@ static int rhs(rk_ctx *c, double tau, const double *x, double *out) {
     int i;
     for (i = 0; i < m->nu; i++)
         c->ut[i] = inst->u[i] + tau * (d1[i] + tau * (d2[i] / 2.0 + tau * d3[i] / 6.0));
+    if (mf_table_fill(inst, c->t0 + tau, c->ut, NULL) != 0) return 1;
     inst->dyn.n_evals++;
     if (m->eval(inst->p, c->t0 + tau, x, c->ut, out, NULL, NULL) != 0) return 1;
     for (i = 0; i < m->nx; i++)

@@ -175,6 +175,11 @@ typedef struct mf_instance {
     size_t work_len;
 
     struct mf_snapshot *snapshots;   /* live FMU states (mf_fmustate.c), freed with it */
+
+    /* MF_MODEL.table_file read at instantiation (mf_table.c): t | s | M = s'' at the
+       knots | scratch, ntable each; NULL for models without a table.  Never changes. */
+    double *table;
+    int ntable;
 } mf_instance;
 
 #define MF_INSTANCE_MAGIC 0x4d46494eu  /* "MFIN" */
@@ -289,6 +294,18 @@ MF_INTERNAL mf_status mf_do_step(mf_instance *inst, const char *fn, double curre
                                  double h);
 /* Scratch doubles the integrator needs (part of work[]). */
 MF_INTERNAL size_t mf_integrator_work_len(const mf_model *m);
+
+/* ---- base-motion table (mf_table.c) -------------------------------------------------- */
+
+/* Reads and fits MF_MODEL.table_file from the resource folder `where` (a file: URI when
+   is_uri, FMI 2; a native path, FMI 3); MF_OK at once for models without a table.  Errors
+   name the file and the line. */
+MF_INTERNAL mf_status mf_table_load(mf_instance *inst, const char *fn, const char *where,
+                                    int is_uri);
+/* Writes the spline at the model's argument for time t into the hidden inputs of u and,
+   when du1 is not NULL, their time derivatives into du1.  0 on success (always for
+   models without a table). */
+MF_INTERNAL int mf_table_fill(const mf_instance *inst, double t, double *u, double *du1);
 
 /* ---- FMU state snapshots (mf_fmustate.c) --------------------------------------------- */
 

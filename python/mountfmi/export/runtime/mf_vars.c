@@ -99,6 +99,8 @@ mf_status mf_update_values(mf_instance *inst, const char *fn) {
     const mf_model *m = inst->model;
     if (inst->values_valid) return MF_OK;
     if (ensure_x(inst, fn) != MF_OK) return MF_ERROR;
+    if (mf_table_fill(inst, inst->dyn.time, inst->u, inst->du) != 0)
+        return eval_failed(inst, fn, "table argument", inst->dyn.time);
     if (m->eval(inst->p, inst->dyn.time, inst->x, inst->u, inst->xdot, inst->y, inst->w) != 0)
         return eval_failed(inst, fn, "eval() returned an error", inst->dyn.time);
     if (!all_finite(inst->xdot, m->nx) || !all_finite(inst->y, m->ny) || !all_finite(inst->w, m->nw))

@@ -71,6 +71,16 @@ typedef struct {
        derivatives.  May be NULL (hand-written models): the runtime then takes a central
        difference in t.  Returns 0 on success. */
     int (*dydt)(const double *p, double t, const double *x, const double *u, double *dy);
+
+    /* A base-motion table (MountFMI.FMUs.BaseTable), NULL/0/NULL for every other model:
+       the runtime reads resources/<table_file> (rows "time, displacement") at
+       instantiation and, before every evaluation at (p, t), writes the natural cubic
+       spline's s, s', s'' at tau = arg[0] (table_arg(p, t, arg); arg[1] = dtau/dt) into
+       the hidden inputs u[table_u .. table_u + 2] (no variables of the FMU) and their
+       time derivatives into the first input derivatives (mf_table.c). */
+    const char *table_file;
+    int table_u;
+    int (*table_arg)(const double *p, double t, double *arg);
 } mf_model;
 
 extern const mf_model MF_MODEL;
