@@ -11,7 +11,7 @@ signal is a small frozen dataclass with
 
 Each signal (and each wrapper below) is also a base-motion source FMU of the library
 (MountFMI.FMUs.BaseExcitation, BaseMultisine, BaseRandom, BaseLogChirp, BaseLinearChirp,
-BasePulse): the FMU evaluates the same formula, term by term, so the stitched assembly
+BasePulse, BaseTable): the FMU evaluates the same formula, term by term, so the stitched assembly
 drives the mount with the signal the estimators are told about.
 
 Line-spectrum signals (Sine, Multisine, BandLimitedRandom, ISO8608Road) are sums of
@@ -466,6 +466,122 @@ class Pulse(Excitation):
             wm = 2 * np.pi * m / tau
             out = out + (c * E(w) if m == 0 else 0.5 * c * (E(w - wm) + E(w + wm)))
         return self.amplitude * out * np.exp(-1j * w * self.start)
+
+
+class Table(Excitation):
+    """A displacement record (times [s], displacements [m]) as the natural cubic spline
+    through its rows (s'' = 0 at the first and last time), continued along its end
+    tangents outside them (s'' = 0 there too): C^2 everywhere, so v and a are the exact
+    derivatives of s and the mounts get v = der(s). The BaseTable source FMU plays the
+    same record (its runtime's mf_table.c, the same formulas in the same order of
+    operations, so the two agree to round-off); `csv_text` is the file it reads.
+
+    At least 4 rows, strictly increasing finite times, finite values; `from_csv` reads the
+    FMU's format (one optional header line, `#` comments, comma, semicolon or tab)."""
+
+    def __init__(self, times, values):
+        t = np.array(times, dtype=float).ravel()
+        y = np.array(values, dtype=float).ravel()
+        if t.size != y.size:
+            raise ValueError(f"Table: {t.size} times but {y.size} values")
+        if t.size < 4:
+            raise ValueError(f"Table: {t.size} rows; the table needs at least 4")
+        if not (np.all(np.isfinite(t)) and np.all(np.isfinite(y))):
+            raise ValueError("Table: times and values must be finite")
+        bad = np.nonzero(~(np.diff(t) > 0))[0]
+        if bad.size:
+            raise ValueError(f"Table: times must increase strictly (row {bad[0] + 2}: "
+                             f"{t[bad[0] + 1]!r} after {t[bad[0]]!r})")
+        self.times, self.values = _freeze(t), _freeze(y)
+        self.M = _freeze(self._second_derivatives(t.tolist(), y.tolist()))
+
+    @staticmethod
+    def _second_derivatives(t, y):
+        """s'' at the knots: the tridiagonal system by the Thomas algorithm, the runtime's
+        loop (mf_table.c spline()) in Python floats, so the same IEEE operations."""
+        n = len(t)
+        M, c = [0.0] * n, [0.0] * n
+        for i in range(1, n - 1):
+            h0, h1 = t[i] - t[i - 1], t[i + 1] - t[i]
+            r = 6.0 * ((y[i + 1] - y[i]) / h1 - (y[i] - y[i - 1]) / h0)
+            d = 2.0 * (h0 + h1) - h0 * c[i - 1]
+            c[i] = h1 / d
+            M[i] = (r - h0 * M[i - 1]) / d
+        for i in range(n - 2, 0, -1):
+            M[i] = M[i] - c[i] * M[i + 1]
+        return M
+
+    @classmethod
+    def from_csv(cls, path) -> "Table":
+        """The table of a CSV file in the BaseTable FMU's format; ValueError naming the
+        line that is not two numbers."""
+        times, values, header_ok = [], [], True
+        with open(path, encoding="utf-8") as f:
+            for lineno, line in enumerate(f, 1):
+                text = line.strip()
+                if not text or text.startswith("#"):
+                    continue
+                parts = [p.strip() for p in text.replace(";", ",").replace("\t", ",").split(",")]
+                try:
+                    if len(parts) != 2:
+                        raise ValueError
+                    t, v = float(parts[0]), float(parts[1])
+                except ValueError:
+                    if header_ok:
+                        header_ok = False
+                        continue
+                    raise ValueError(f"{path} line {lineno} is not two numbers "
+                                     f"\"time, displacement\": {text[:60]!r}") from None
+                header_ok = False
+                times.append(t)
+                values.append(v)
+        return cls(times, values)
+
+    def csv_text(self) -> str:
+        """The record as the BaseTable FMU reads it (every double written exactly)."""
+        rows = "".join(f"{t!r},{v!r}\n" for t, v in zip(self.times.tolist(), self.values.tolist()))
+        return "time [s],displacement [m]\n" + rows
+
+    @property
+    def digest(self) -> str:
+        """Content hash of the record (which copy of the source FMU plays it)."""
+        import hashlib
+        return hashlib.sha256(self.csv_text().encode()).hexdigest()[:16]
+
+    @property
+    def band_hz(self):
+        return (0.0, 0.5 / float(np.min(np.diff(self.times))))
+
+    def _nth(self, t, n):
+        tk, y, M = self.times, self.values, self.M
+        t = np.asarray(t, dtype=float)
+        lo = np.clip(np.searchsorted(tk, t, side="right") - 1, 0, tk.size - 2)
+        hi = lo + 1
+        h = tk[hi] - tk[lo]
+        A, B = (tk[hi] - t) / h, (t - tk[lo]) / h
+        if n == 0:
+            out = A * y[lo] + B * y[hi] + ((A * A * A - A) * M[lo] + (B * B * B - B) * M[hi]) * (h * h) / 6.0
+        elif n == 1:
+            out = (y[hi] - y[lo]) / h + (-(3.0 * A * A - 1.0) * M[lo] + (3.0 * B * B - 1.0) * M[hi]) * h / 6.0
+        elif n == 2:
+            out = A * M[lo] + B * M[hi]
+        elif n == 3:
+            out = (M[hi] - M[lo]) / h
+        else:
+            out = np.zeros_like(t)
+        # outside: the end tangents (mf_table.c table_eval)
+        h0, h1 = tk[1] - tk[0], tk[-1] - tk[-2]
+        slope0 = (y[1] - y[0]) / h0 - h0 * (2.0 * M[0] + M[1]) / 6.0
+        slope1 = (y[-1] - y[-2]) / h1 + h1 * (M[-2] + 2.0 * M[-1]) / 6.0
+        before, after = t < tk[0], t > tk[-1]
+        if n == 0:
+            out = np.where(before, y[0] + slope0 * (t - tk[0]), out)
+            out = np.where(after, y[-1] + slope1 * (t - tk[-1]), out)
+        elif n == 1:
+            out = np.where(before, slope0, np.where(after, slope1, out))
+        else:
+            out = np.where(before | after, 0.0, out)
+        return np.asarray(out, dtype=float)
 
 
 # ------------------------------------------------------------------ wrappers

@@ -16,10 +16,21 @@ import pytest
 from mountfmi import excitation as ex
 from mountfmi import fmu as F
 from mountfmi import mounts
-from mountfmi.cosim.assembly import SOURCE_ENVELOPE, SOURCE_LINES, AssemblyError, base_source
+from mountfmi.cosim.assembly import (SOURCE_ENVELOPE, SOURCE_LINES, AssemblyError, base_source,
+                                     base_table, table_fmu)
 from mountfmi.export.catalogue import SIGNALS
 
 FMUS = Path(__file__).resolve().parents[2] / "fmus"
+
+
+def _record():
+    """A made-up road record on an uneven time grid (1.5 ms .. 6.5 ms steps): a 2 Hz and
+    a 5.5 Hz component and a bump; the spline through it is what the table plays."""
+    rng = np.random.default_rng(8)
+    t = np.cumsum(np.r_[0.0, rng.uniform(0.0015, 0.0065, 1999)])
+    y = (2e-3 * np.sin(2 * np.pi * 2.0 * t) + 6e-4 * np.cos(2 * np.pi * 5.5 * t + 0.3)
+         + 4e-3 * np.exp(-((t - 3.0) / 0.15) ** 2))
+    return ex.Table(t, y)
 
 #: one harness signal per source, with the wrappers the methods use
 SIGNALS_BY_SOURCE = {
@@ -33,16 +44,27 @@ SIGNALS_BY_SOURCE = {
                                                    1.0), 1.0, t_on=0.0, t_off=9.0,
                                         fade_out=1.0), 12.0),
     "pulse": ex.Pulse(1e-3, 0.01, start=0.1),
+    "table": ex.Faded(ex.Shifted(_record(), 0.25), 1.0, t_off=7.0, fade_out=1.5),
 }
 #: highest frequency in each signal above [Hz] (the pulse: its cos(4 pi u / tau) term)
 W_MAX_HZ = {"sine": 3.3, "multisine": 3.0, "random": 10.0, "logChirp": 20.0,
-            "linearChirp": 20.0, "pulse": 2.0 / 0.01}
-TIMES = {"pulse": np.linspace(0.0, 0.3, 3001)}
+            "linearChirp": 20.0, "pulse": 2.0 / 0.01,
+            # the spline's third derivative jumps at the knots (h ~ 4 ms): a central
+            # difference across one is off by ~ d |jump| / 4, so d ~ 1e-8 s << h
+            "table": 1e4}
+TIMES = {"pulse": np.linspace(0.0, 0.3, 3001), "table": np.linspace(0.0, 10.0, 3001)}
 DEFAULT_TIMES = np.linspace(0.0, 30.0, 3001)
 
 
-def _me(ident, values):
-    lf = F.open_fmu(FMUS / f"{ident}.fmu", "me")
+def _path(signal, kind):
+    """The source FMU that plays `signal`: the catalogue's, or for a table its copy with
+    the record in resources/ (what quarter_car runs)."""
+    path = FMUS / f"{mounts.catalogue(FMUS).source(kind)}.fmu"
+    return table_fmu(path, base_table(signal)) if kind == "table" else path
+
+
+def _me(path, values):
+    lf = F.open_fmu(path, "me")
     inst = F.instantiate(lf, "me", "source")
     F.initialize(inst, lf, values)
     inst.enterContinuousTimeMode()
@@ -52,7 +74,7 @@ def _me(ident, values):
 def _evaluate(signal, t):
     """(s, v, a) of the source FMU that makes `signal`, at the times t."""
     kind, values = base_source(signal)
-    lf, inst = _me(mounts.catalogue(FMUS).source(kind), {**SOURCE_ENVELOPE, **values})
+    lf, inst = _me(_path(signal, kind), {**SOURCE_ENVELOPE, **values})
     vr = [lf.vr[n] for n in ("s", "v", "a")]
     out = np.empty((3, t.size))
     try:
@@ -125,15 +147,15 @@ def test_co_simulation_interface_gives_the_same_values():
     assert np.all(err <= 1e-12), err
 
 
-@pytest.mark.parametrize("kind", ["multisine", "logChirp", "pulse"])
+@pytest.mark.parametrize("kind", ["multisine", "logChirp", "pulse", "table"])
 def test_output_derivatives_are_exact(kind):
     """fmi2GetRealOutputDerivatives of s and v (what the master interpolates the mount's
     inputs with) are v and a of the harness signal to 1e-10 of the peak: the exporter's
     explicit time derivative, not a finite difference (which was 8e-4 late in a run)."""
     sig = SIGNALS_BY_SOURCE[kind]
-    t_end = 0.3 if kind == "pulse" else 30.0
+    t_end = {"pulse": 0.3, "table": 10.0}.get(kind, 30.0)
     kind_, values = base_source(sig)
-    lf = F.open_fmu(FMUS / f"{mounts.catalogue(FMUS).source(kind_)}.fmu", "cs")
+    lf = F.open_fmu(_path(sig, kind_), "cs")
     inst = F.instantiate(lf, "cs", "source")
     F.initialize(inst, lf, {**SOURCE_ENVELOPE, **values})
     vr = [lf.vr["s"], lf.vr["v"]]

@@ -38,7 +38,7 @@ from ..parameters import any_mount, check as check_parameters
 
 __all__ = ["AssemblyError", "Component", "Connection", "ExternalInput", "Assembly",
            "FMUInfo", "fmu_info", "quarter_car", "default_fmu_dir", "base_source",
-           "SOURCE_LINES", "SOURCE_ENVELOPE"]
+           "SOURCE_LINES", "SOURCE_ENVELOPE", "base_table", "table_fmu", "source_key"]
 
 
 class AssemblyError(ValueError):
@@ -423,6 +423,8 @@ def base_source(signal) -> tuple[str, dict]:
     The wrappers map onto the envelope every source shares (Sources.PartialBaseMotion):
     Repeated(period) of Faded(fade_in from 0, t_off, fade_out) of Shifted(delay) of the
     signal, each optional and in that order; Tabulated and Slot stand for what they hold.
+    A Table (a record) goes to the table source with the envelope only: its data travels
+    in a copy of the FMU's resources/ (`table_fmu`; quarter_car does it).
     A multisine goes to the multisine source when it fits in its 32 lines, else to the
     random one (128), which makes the random-phase signals (band-limited random, ISO 8608
     road) of any size up to 128 lines. Anything else is an AssemblyError saying what
@@ -450,6 +452,8 @@ def base_source(signal) -> tuple[str, dict]:
         sig = sig.signal
     if isinstance(sig, ex.Shifted):
         env["delay"], sig = float(sig.delay), sig.signal
+    if isinstance(sig, ex.Table):   # the data goes into the FMU's resources (table_fmu)
+        return "table", dict(env)
     if isinstance(sig, ex.Sine):
         return "sine", {"amplitude": float(sig.amplitude), "frequency": float(sig.frequency_hz),
                         "phase": float(sig.phase), "offset": 0.0, **env}
@@ -485,6 +489,58 @@ def base_source(signal) -> tuple[str, dict]:
         return kind, {**p, **env}
     raise AssemblyError(f"no base-motion source FMU makes {what} "
                         f"({type(sig).__name__} inside); use assembly='stitched-external'")
+
+
+def base_table(signal):
+    """The excitation.Table that `signal` plays (through the wrappers base_source
+    follows), or None."""
+    from .. import excitation as ex
+    sig = signal
+    for _ in range(16):
+        if isinstance(sig, ex.Table):
+            return sig
+        if isinstance(sig, ex.Slot):
+            sig = sig.target
+        elif isinstance(sig, (ex.Tabulated, ex.Repeated, ex.Faded, ex.Shifted)):
+            sig = sig.signal
+        else:
+            return None
+    return None
+
+
+def source_key(signal):
+    """What decides which source FMU file plays `signal`: its kind, and for a table the
+    record (a master built for one table cannot play another by parameters)."""
+    kind, _ = base_source(signal)
+    return (kind, base_table(signal).digest) if kind == "table" else kind
+
+
+def table_fmu(fmu, table) -> Path:
+    """A copy of the table source FMU `fmu` whose resources/table.csv is `table`
+    (excitation.Table), made once per record in this user's private temporary folder:
+    the FMU reads its table from resources/ at instantiation."""
+    import hashlib
+    import zipfile
+    from ..cache import private_tmp, write_private
+    fmu = Path(fmu)
+    data = fmu.read_bytes()
+    key = hashlib.sha256(data + b"\0" + table.csv_text().encode()).hexdigest()[:20]
+    folder = private_tmp() / "tables" / key
+    out = folder / fmu.name
+    if out.is_file():
+        return out
+    folder.mkdir(parents=True, exist_ok=True, mode=0o700)
+    import io
+    buf = io.BytesIO()
+    with zipfile.ZipFile(fmu) as src, zipfile.ZipFile(buf, "w", zipfile.ZIP_DEFLATED) as dst:
+        if "resources/table.csv" not in src.namelist():
+            raise AssemblyError(f"{fmu.name} has no resources/table.csv: not a table source FMU")
+        for info in src.infolist():
+            body = (table.csv_text().encode() if info.filename == "resources/table.csv"
+                    else src.read(info))
+            dst.writestr(info, body)
+    write_private(out, buf.getvalue())
+    return out
 
 
 #: the envelope parameters every source FMU has, at their neutral values (set on every
@@ -557,7 +613,10 @@ def quarter_car(mount: str, assembly: str = "stitched", params: Mapping[str, flo
                 ident = m.catalogue.source(kind)
             except mounts.CatalogueError as exc:
                 raise AssemblyError(str(exc)) from None
-            base_c = Component("base", d / f"{ident}.fmu", {**SOURCE_ENVELOPE, **base_p})
+            path = d / f"{ident}.fmu"
+            if kind == "table":   # the record travels in the FMU's resources/
+                path = table_fmu(path, base_table(base))
+            base_c = Component("base", path, {**SOURCE_ENVELOPE, **base_p})
         return Assembly([base_c, mount_c, body_c],
                         [Connection("base.s", "mount.s_a"), Connection("base.v", "mount.v_a")]
                         + body_links)

@@ -373,7 +373,7 @@ class _MasterEngine:
         source = None
         if self.assembly == "stitched":   # the catalogue's source FMU of this signal
             kind, values = self._asm_mod.base_source(signal)
-            source = kind
+            source = self._asm_mod.source_key(signal)   # a table: also its record
             values = {**self._asm_mod.SOURCE_ENVELOPE, **values}
         if self.master is None or source != self._source:
             self._build(signal, h)

@@ -114,6 +114,17 @@ static void spline(const double *t, const double *y, double *M, double *c, int n
     for (i = n - 2; i >= 1; i--) M[i] = M[i] - c[i] * M[i + 1];
 }
 
+/* The shortest of %.15g, %.16g, %.17g that reads back as x (for messages). */
+static const char *short_g(double x, char *buf, size_t n) {
+    int digits;
+    for (digits = 15; digits < 17; digits++) {
+        snprintf(buf, n, "%.*g", digits, x);
+        if (strtod(buf, NULL) == x) return buf;
+    }
+    snprintf(buf, n, "%.17g", x);
+    return buf;
+}
+
 /* Reads the rows (tt == NULL: only counts them).  Returns the row count, or -1 after
    reporting the error. */
 static int read_rows(mf_instance *inst, const char *fn, FILE *f, const char *path,
@@ -145,8 +156,10 @@ static int read_rows(mf_instance *inst, const char *fn, FILE *f, const char *pat
         }
         if (tt) {
             if (n > 0 && !(t > tt[n - 1])) {
-                mf_error(inst, "%s: %s line %d: time %.17g is not after the previous time %.17g "
-                         "(times must increase strictly)", fn, path, lineno, t, tt[n - 1]);
+                char a[32], b[32];
+                mf_error(inst, "%s: %s line %d: time %s is not after the previous time %s "
+                         "(times must increase strictly)", fn, path, lineno,
+                         short_g(t, a, sizeof a), short_g(tt[n - 1], b, sizeof b));
                 return -1;
             }
             tt[n] = t;
