@@ -96,7 +96,8 @@ def test_stitched_sweeps_ship_every_base_motion_source():
     names = sweep.required_fmus("series", "stitched")
     assert names[:2] == ["SeriesMount.fmu", "Body.fmu"]
     assert set(names[2:]) == {"BaseExcitation.fmu", "BaseMultisine.fmu", "BaseRandom.fmu",
-                              "BaseLogChirp.fmu", "BaseLinearChirp.fmu", "BasePulse.fmu"}
+                              "BaseLogChirp.fmu", "BaseLinearChirp.fmu", "BasePulse.fmu",
+                              "BaseTable.fmu"}
     assert sweep.required_fmus("series", "stitched-external") == names[:2]
     assert sweep.required_fmus("series", "stitched", fmi=3) == ["fmi3/" + n for n in names]
 

@@ -196,3 +196,26 @@ def test_resource_folder_with_spaces_and_percent_signs(version, tmp_path):
     fmu.instantiate()
     fmu.freeInstance()
     shutil.rmtree(unzip)
+
+
+def test_stitched_quarter_car_plays_the_record_like_an_external_input():
+    """The stitched quarter car (table source FMU -> series mount -> Body) and the mount
+    driven directly by the harness's Table (stitched-external) converge to the same body
+    motion as the step shrinks: the two differ only by their couplings' errors (the
+    source's output derivatives vs the signal's own), which halve at least with h."""
+    from mountfmi.cosim import Master, quarter_car
+    sig = ex.Faded(_record(), 0.5, t_off=4.5, fade_out=0.5)
+    gaps = []
+    for h in (2e-3, 1e-3):
+        runs = {}
+        for kind in ("stitched", "stitched-external"):
+            a = quarter_car("series", kind, fmu_dir=ROOT / "fmus", base=sig)
+            if kind == "stitched":
+                assert Path(a.component("base").fmu).name == "BaseTable.fmu"
+                assert Path(a.component("base").fmu) != FMU2   # the copy with the record
+            with Master(a, step=h, extrapolation=1) as m:
+                runs[kind] = m.run(6.0, ["body.s"])["body.s"]
+        peak = np.max(np.abs(runs["stitched-external"]))
+        assert peak > 1e-3
+        gaps.append(np.max(np.abs(runs["stitched"] - runs["stitched-external"])) / peak)
+    assert gaps[1] < 0.5 * gaps[0] and gaps[1] < 3e-5, gaps

@@ -21,7 +21,8 @@ FIVE = {"parallel": ("ParallelMount", "QuarterCarParallel", "TwoMassQuarterCarPa
         "typeIII": ("ExtendedSeriesTypeIII", "QuarterCarTypeIII", None, None)}
 PKG = package.DEFAULT_PACKAGE
 SOURCES = {"sine": "BaseExcitation", "multisine": "BaseMultisine", "random": "BaseRandom",
-           "logChirp": "BaseLogChirp", "linearChirp": "BaseLinearChirp", "pulse": "BasePulse"}
+           "logChirp": "BaseLogChirp", "linearChirp": "BaseLinearChirp", "pulse": "BasePulse",
+           "table": "BaseTable"}
 
 
 @pytest.fixture
@@ -179,7 +180,7 @@ def test_source_signals_are_checked(library):
     edit("BasePulse", 'signal="pulse"', 'signal="hammer"')
     msg = catalogue_error(lib)
     assert msg.startswith(f"{PKG}.BasePulse: unknown signal 'hammer'")
-    assert "sine, multisine, random, logChirp, linearChirp, pulse" in msg
+    assert "sine, multisine, random, logChirp, linearChirp, pulse, table" in msg
     edit("BasePulse", 'signal="hammer"', 'signal="sine"')
     assert (f"{PKG}.BaseExcitation and {PKG}.BasePulse both declare "
             'role="baseExcitation", signal="sine"') in catalogue_error(lib)

@@ -14,6 +14,8 @@
  *     version 2|3                     FMI version of the binary
  *     library PATH                    the shared library (rest of the line)
  *     token TOKEN                     FMI 2 GUID / FMI 3 instantiationToken
+ *     resources LOCATION              optional: fmuResourceLocation (FMI 2, a file: URI) or
+ *                                     resourcePath (FMI 3); NULL without (rest of the line)
  *     tolerance HEX                   passed as defined tolerance, start time = grid[0]
  *     parameters|inputs|outputs|states|derivatives N VR...   value references
  *     inputorder K                    CS: input derivatives of order 1..K per step (FMI 2)
@@ -79,7 +81,7 @@ typedef struct {
 } Fmu;
 
 typedef struct {
-    char name[256], library[2048], token[256];
+    char name[256], library[2048], token[256], resources[2048];
     int version, np, nu, ny, nx, nxd, inorder, outorder, njac, jac[MAXJAC], snap, replay, n, rows;
     unsigned pvr[MAXV], uvr[MAXV], yvr[MAXV], xvr[MAXV], dxvr[MAXV];
     double tol, *grid;   /* (n + 1) rows of 1 + 3 nu: t, u, du, ddu */
@@ -177,19 +179,21 @@ static void unload(Fmu *f) {
 
 /* ---- one call per FMI operation, for both versions --------------------------------------- */
 static int instantiate(Fmu *f, const Job *j, int cs) {
-    /* The callbacks must outlive the instance; the runtime needs no resources (NULL). */
+    /* The callbacks must outlive the instance; resources only for FMUs that read them
+       (the table source), NULL otherwise. */
     static const fmi2CallbackFunctions cb = {logger2, calloc, free, NULL, NULL};
+    const char *res = j->resources[0] ? j->resources : NULL;
     g_fn = f->version == 2 ? "fmi2Instantiate" : cs ? "fmi3InstantiateCoSimulation"
                                                     : "fmi3InstantiateModelExchange";
     g_msg[0] = '\0';
     if (f->version == 2)
         f->inst = f->fmi2Instantiate(j->name, cs ? fmi2CoSimulation : fmi2ModelExchange,
-                                     j->token, NULL, &cb, fmi2False, fmi2False);
+                                     j->token, res, &cb, fmi2False, fmi2False);
     else if (cs)
-        f->inst = f->fmi3InstantiateCoSimulation(j->name, j->token, NULL, fmi3False, fmi3False,
+        f->inst = f->fmi3InstantiateCoSimulation(j->name, j->token, res, fmi3False, fmi3False,
                                                  fmi3False, fmi3False, NULL, 0, NULL, logger3, NULL);
     else
-        f->inst = f->fmi3InstantiateModelExchange(j->name, j->token, NULL, fmi3False, fmi3False,
+        f->inst = f->fmi3InstantiateModelExchange(j->name, j->token, res, fmi3False, fmi3False,
                                                   NULL, logger3);
     return f->inst ? 0 : 3;
 }
@@ -467,6 +471,8 @@ static int parse(Job *j, char *line) {
     }
     if (!strcmp(key, "library")) return snprintf(j->library, sizeof j->library, "%s", rest) < 0;
     if (!strcmp(key, "token")) return snprintf(j->token, sizeof j->token, "%s", rest) < 0;
+    if (!strcmp(key, "resources"))
+        return snprintf(j->resources, sizeof j->resources, "%s", rest) < 0;
     for (tok[0] = strtok(rest, " \t"); tok[n] && ++n < 1 + 3 * MAXV;) tok[n] = strtok(NULL, " \t");
     if (n == 0) return -1;
     for (g = 0; g < 5; g++) {

@@ -25,6 +25,7 @@ import math
 import os
 import struct
 import time
+import urllib.parse
 import xml.etree.ElementTree as ET
 import zipfile
 from pathlib import Path
@@ -145,10 +146,21 @@ def input_grid(spec: Spec, steps: int = STEPS, h: float = H) -> list[list[float]
             for k in range(steps + 1)]
 
 
-def job_text(spec: Spec, library: str, grid: list[list[float]] | None = None) -> str:
+def resource_location(spec: Spec, folder: str) -> str:
+    """What an importer passes for the FMU's resources/ folder as the platform sees it
+    (Platform.path): FMI 2 a percent-encoded file: URI, FMI 3 the path with a separator."""
+    if spec.version == 3:
+        return folder + ("\\" if folder.startswith("Z:") else "/")
+    return "file:///" + urllib.parse.quote(folder.replace("\\", "/").lstrip("/"), safe="/:")
+
+
+def job_text(spec: Spec, library: str, grid: list[list[float]] | None = None,
+             resources: str | None = None) -> str:
     grid = grid or input_grid(spec)
     lines = [f"fmu {spec.key}", f"version {spec.version}", f"library {library}",
              f"token {spec.token}", f"tolerance {bits(spec.tolerance)}"]
+    if resources:   # the table source reads resources/table.csv
+        lines.append(f"resources {resource_location(spec, resources)}")
     for key, vrs in (("parameters", spec.parameters), ("inputs", [i[1] for i in spec.inputs]),
                      ("outputs", [o[1] for o in spec.outputs]),
                      ("states", [s[1] for s in spec.states]), ("derivatives", spec.derivatives)):
@@ -214,7 +226,9 @@ def run_platform(platform, jobs: list[tuple[Spec, Path, str]], workdir: Path, na
     for spec, folder, bdir in jobs:
         lib = binary(spec, folder, bdir)
         if lib.is_file():
-            text.append(job_text(spec, platform.path(lib)))
+            res = folder / "resources"
+            text.append(job_text(spec, platform.path(lib),
+                                 resources=platform.path(res) if res.is_dir() else None))
         else:
             missing[spec.key] = f"binaries/{bdir}/{lib.name}"
     jobfile = workdir / f"jobs-{name}.txt"
