@@ -516,7 +516,7 @@ class Table(Excitation):
         """The table of a CSV file in the BaseTable FMU's format; ValueError naming the
         line that is not two numbers."""
         times, values, header_ok = [], [], True
-        with open(path, encoding="utf-8") as f:
+        with open(path, encoding="utf-8-sig") as f:   # a spreadsheet's byte order mark
             for lineno, line in enumerate(f, 1):
                 text = line.strip()
                 if not text or text.startswith("#"):

@@ -219,3 +219,43 @@ def test_stitched_quarter_car_plays_the_record_like_an_external_input():
         assert peak > 1e-3
         gaps.append(np.max(np.abs(runs["stitched"] - runs["stitched-external"])) / peak)
     assert gaps[1] < 0.5 * gaps[0] and gaps[1] < 3e-5, gaps
+
+
+def test_experiment_engine_rebuilds_only_for_another_record():
+    """The stitched experiment engine reuses its master between runs of one source FMU
+    (parameters reset); for a table the FMU file depends on the record, so another
+    record means another master, the same record does not."""
+    from mountfmi.experiment.engines import _MasterEngine
+    eng = _MasterEngine("series", "stitched", {}, ROOT / "fmus", 1e-8, {})
+    try:
+        for seed, built in ((4, 1), (5, 2), (5, 2)):
+            sig = ex.Faded(_record(seed=seed), 0.5)
+            run = eng.start(sig, 2e-3)
+            run.advance(200)
+            t, u = np.concatenate(run._t), np.concatenate(run._u)
+            assert eng.masters_built == built
+            assert np.max(np.abs(u - sig.s(t))) <= 1e-15 * np.max(np.abs(sig.s(t)))
+    finally:
+        eng.close()
+
+
+@pytest.mark.parametrize("version", [2, 3])
+def test_formats_a_spreadsheet_writes(version, tmp_path):
+    """A byte order mark, CRLF line ends, semicolons, tabs, blanks, comments and no
+    header: every row is data, the same for the FMU and Table.from_csv."""
+    rows = [(0.0, 0.0), (0.1, 1e-3), (0.25, -2e-3), (0.4, 5e-4), (0.5, 0.0)]
+    seps = [",", ";", "\t", " , ", ";"]
+    text = "\ufeff" + "".join(f"{t!r}{sep}{s!r}\r\n" + ("# note\r\n\r\n" if i == 2 else "")
+                              for i, ((t, s), sep) in enumerate(zip(rows, seps)))
+    csv = tmp_path / "t.csv"
+    csv.write_text(text, encoding="utf-8", newline="")
+    tab = ex.Table.from_csv(csv)
+    assert tab.times.tolist() == [r[0] for r in rows]
+    fmu = tmp_path / "BaseTable.fmu"
+    with zipfile.ZipFile(FMU2 if version == 2 else FMU3) as src, zipfile.ZipFile(fmu, "w") as dst:
+        for info in src.infolist():
+            dst.writestr(info, csv.read_bytes() if info.filename == "resources/table.csv"
+                         else src.read(info))
+    t = np.linspace(0.0, 0.7, 71)[1:]
+    got, _ = _values(fmu, t, "cs")
+    assert np.array_equal(got, tab.derivatives(t, 2))

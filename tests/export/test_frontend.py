@@ -71,3 +71,38 @@ def test_bad_input_derivative_declaration(make_library):
 def test_not_a_package_folder(tmp_path):
     with pytest.raises(frontend.ModelicaError, match="not a Modelica package folder"):
         frontend.load_library(tmp_path)
+
+
+TABLE_MODEL = ('package L "t"\nmodel M\n input Real a; input Real b; input Real c;\n'
+               ' Real tau;\n output Real y;\nequation\n tau = time - 1;\n y = a + b + c;\n'
+               ' annotation(__MountFMI(table({table})));\nend M;\nend L;\n')
+TABLE_OK = ('file="t.csv", default="modelica://L/Resources/t.csv", argument=tau, value=a, '
+            'first=b, second=c')
+
+
+def test_table_declaration(make_library):
+    """__MountFMI(table(...)): the three inputs the runtime fills, where, from which file."""
+    lib = make_library({"package.mo": TABLE_MODEL.replace("{table}", TABLE_OK),
+                        "Resources/t.csv": "0,0\n"})
+    tree = frontend.load_library(lib)
+    m = frontend.flatten(tree, "L.M")
+    assert m.table == {"file": "t.csv", "default": "modelica://L/Resources/t.csv",
+                       "argument": "tau", "inputs": ["a", "b", "c"]}
+    assert frontend.resource_text(tree, m.table["default"]) == "0,0\n"
+    with pytest.raises(frontend.ModelicaError, match="does not name a file"):
+        frontend.resource_text(tree, "modelica://L/Resources/../../x.csv")
+
+
+@pytest.mark.parametrize("table,msg", [
+    ('file="t.csv", default="modelica://L/t.csv", argument=tau, value=a, first=b',
+     "needs exactly file, default, argument, value, first, second"),
+    (TABLE_OK.replace("argument=tau", "argument=y"), "argument=y is not a local variable"),
+    (TABLE_OK.replace("first=b", "first=tau"), "tau is not an input"),
+    (TABLE_OK.replace("first=b", "first=a"), "three different inputs"),
+    (TABLE_OK.replace('"t.csv"', '"../t.csv"'), "must be a plain file name"),
+    (TABLE_OK.replace('"modelica://L/Resources/t.csv"', '"Resources/t.csv"'), "modelica:// URI"),
+])
+def test_bad_table_declaration(make_library, table, msg):
+    lib = make_library({"package.mo": TABLE_MODEL.replace("{table}", table)})
+    with pytest.raises(frontend.ModelicaError, match=msg):
+        frontend.flatten(frontend.load_library(lib), "L.M")

@@ -23,7 +23,7 @@
 #define PATH_MAX_LEN 4096
 
 /* Decodes a file URI (FMI 2 fmuResourceLocation: file:///C:/x, file:/x, file://localhost/x,
-   percent-encoded) or copies a native path (FMI 3 resourcePath), then appends name. */
+   the common misspelling file://C:/x, percent-encoded) or copies a native path (FMI 3 resourcePath), then appends name. */
 static int resource_path(const char *where, int is_uri, const char *name, char *out, size_t n) {
     size_t k = 0, len;
     const char *s = where;
@@ -32,6 +32,7 @@ static int resource_path(const char *where, int is_uri, const char *name, char *
         s += 5;
         if (strncmp(s, "///", 3) == 0) s += 2;
         else if (strncmp(s, "//localhost/", 12) == 0) s += 11;
+        else if (strncmp(s, "//", 2) == 0 && s[2] && (s[3] == ':' || s[3] == '|')) s += 1;
         else if (strncmp(s, "//", 2) == 0) return -1;   /* a remote host */
         /* file:///C:/dir -> C:/dir (a drive letter after the slash) */
         if (s[0] == '/' && ((s[1] >= 'A' && s[1] <= 'Z') || (s[1] >= 'a' && s[1] <= 'z')) &&
@@ -140,7 +141,9 @@ static int read_rows(mf_instance *inst, const char *fn, FILE *f, const char *pat
                      LINE_MAX_LEN - 2);
             return -1;
         }
-        r = parse_row(line, &t, &s);
+        /* a UTF-8 byte order mark (spreadsheet exports) is not part of the first line */
+        r = parse_row(lineno == 1 && !strncmp(line, "\xEF\xBB\xBF", 3) ? line + 3 : line,
+                      &t, &s);
         if (r == 0) continue;
         if (r < 0) {
             if (header_ok) { header_ok = 0; continue; }   /* one header line, first */
