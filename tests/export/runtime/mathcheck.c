@@ -25,6 +25,10 @@
 typedef double (*fn1)(double);
 typedef double (*fn2)(double, double);
 
+/* the two results of mf_sincos, as one-argument functions (must be mf_sin's and mf_cos's bits) */
+static double sincos_sin(double x) { double s, c; mf_sincos(x, &s, &c); return s; }
+static double sincos_cos(double x) { double s, c; mf_sincos(x, &s, &c); return c; }
+
 static const struct {
     const char *name;
     fn1 f1;
@@ -50,6 +54,8 @@ static const struct {
     {"log10", mf_log10, 0, log10, 0, 1e-3, 1e3},
     {"pow", 0, mf_pow, 0, pow, 0.1, 10.0},
     {"cbrt", mf_cbrt, 0, cbrt, 0, -1e3, 1e3},
+    {"sincos.sin", sincos_sin, 0, sin, 0, -10.0, 10.0},
+    {"sincos.cos", sincos_cos, 0, cos, 0, -10.0, 10.0},
 };
 #define NFUNCS ((int)(sizeof FUNCS / sizeof FUNCS[0]))
 

@@ -39,6 +39,8 @@ STRICT = ["-Wall", "-Wextra", "-pedantic", "-Werror"]
 FUNCS = {"sin": 1, "cos": 1, "tan": 1, "asin": 1, "acos": 1, "atan": 1, "atan2": 2,
          "sinh": 1, "cosh": 1, "tanh": 1, "exp": 1, "expm1": 1, "log": 1, "log1p": 1,
          "log10": 1, "pow": 2, "cbrt": 1}
+# mf_sincos's two results (mathcheck.c), which must be the bits of these functions
+PAIRED = {"sincos.sin": "sin", "sincos.cos": "cos"}
 # the contract (README): within 1 ulp everywhere; what the code measures today:
 CONTRACT_ULP = 1.0
 MEASURED_ULP = 0.52
@@ -431,6 +433,19 @@ def test_nan_propagation(lib):
         assert bits(got) == bits(-NAN), name  # sign kept too
 
 
+def test_sincos_is_sin_and_cos(lib, mp):
+    """mf_sincos (the generated code's sin/cos pairs of one angle, codegen.pair_sincos)
+    gives exactly mf_sin's and mf_cos's bits: pairing never changes a result."""
+    rng = np.random.default_rng(11)
+    x = np.concatenate([unary_args("sin", mp), unary_args("cos", mp),
+                        rng.uniform(-1e6, 1e6, 20000), _logu(rng, 1e-310, 1e308, 20000),
+                        np.array([0.0, -0.0, INF, -INF, math.nan, PAYLOAD_NAN, 2.0**-26,
+                                  -(2.0**-26), 2.0**-27, np.nextafter(2.0**-26, 0)])])
+    for paired, name in PAIRED.items():
+        got, want = lib(paired, x), lib(name, x)
+        assert np.array_equal(got.view(np.uint64), want.view(np.uint64)), paired
+
+
 def test_odd_symmetry(lib):
     rng = np.random.default_rng(8)
     x = np.concatenate([rng.uniform(-50, 50, 3000), _logu(rng, 1e-300, 1e300, 3000)])
@@ -622,7 +637,7 @@ def host_output(build, argfile):
     _run(["gcc", *FLAGS, *STRICT, f"-I{RUNTIME}", CHECK_C, MATH_C, "-o", exe, "-lm"])
     out = _run([exe, argfile.name], cwd=build).stdout.splitlines()
     n = len(identity_args())
-    assert len(out) == sum(n if a == 1 else n // 2 for a in FUNCS.values())
+    assert len(out) == sum(n if a == 1 else n // 2 for a in FUNCS.values()) + n * len(PAIRED)
     return out
 
 
@@ -705,5 +720,5 @@ def test_speed_against_libm(build, host_output):
         name, mine, libm = line.split()
         ratios[name] = float(mine) / max(float(libm), 1e-3)
         print(f"{name:6s} {float(mine):7.1f} ns  libm {float(libm):6.1f} ns  x{ratios[name]:.1f}")
-    assert set(ratios) == set(FUNCS)
+    assert set(ratios) == set(FUNCS) | set(PAIRED)
     assert max(ratios.values()) < 10, ratios

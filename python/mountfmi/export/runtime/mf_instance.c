@@ -112,7 +112,7 @@ mf_instance *mf_instance_new(const char *fn, const char *instance_name, mf_inter
         return NULL;
     }
     nname = strlen(instance_name) + 1;
-    ndata = MF_DATA_LEN(m) + (size_t)m->nx + (size_t)m->ny + (size_t)m->nw + jac_len(m) + work_len(m);
+    ndata = MF_DATA_LEN(m) + (size_t)m->nx + 2 * (size_t)m->ny + (size_t)m->nw + jac_len(m) + work_len(m);
     inst->name = (char *)alloc(nname, 1);
     inst->data = (double *)alloc(ndata > 0 ? ndata : 1, sizeof(double));
     if (!inst->name || !inst->data) {
@@ -144,7 +144,8 @@ mf_instance *mf_instance_new(const char *fn, const char *instance_name, mf_inter
     inst->xdot = inst->xs_set + m->nx;
     inst->y = inst->xdot + m->nx;
     inst->w = inst->y + m->ny;
-    inst->J = inst->w + m->nw;
+    inst->dy = inst->w + m->nw;
+    inst->J = inst->dy + m->ny;
     inst->work = inst->J + jac_len(m);
     inst->work_len = work_len(m);
 

@@ -1197,6 +1197,39 @@ MF_MATH_INTERNAL double mf_cos(double x)
     return (n == 1 || n == 2) ? -res : res;
 }
 
+/* sin(x) and cos(x) from one argument reduction: the same bits as mf_sin(x), mf_cos(x)
+   (the same reduction and kernels), for the generated code's sin/cos pairs of one angle
+   (codegen.pair_sincos), which line-spectrum sources have for every line. */
+MF_MATH_INTERNAL void mf_sincos(double x, double *sp, double *cp)
+{
+    double ax = absd(x), rs, rc;
+    mf_dd r, s, c;
+    int n;
+    if (!(ax < inf_result())) {
+        *sp = *cp = is_nan(x) ? quiet(x) : nan_result();
+        return;
+    }
+    if (ax < 0x1p-26) { /* both fast paths of mf_sin (x) and mf_cos (1; 2^-27 <= |x| < 2^-26 below) */
+        *sp = x;
+        *cp = mf_cos(x);
+        return;
+    }
+    if (ax <= PIO4) {
+        n = 0;
+        r = dd_make(ax, 0.0);
+    } else {
+        n = trig_reduce(ax, &r);
+    }
+    s = sin_kernel(r.hi, r.lo);
+    c = cos_kernel(r.hi, r.lo);
+    rs = dd_round((n & 1) ? c : s);
+    rc = dd_round((n & 1) ? s : c);
+    if (n & 2)
+        rs = -rs;
+    *sp = is_neg(x) ? -rs : rs;
+    *cp = (n == 1 || n == 2) ? -rc : rc;
+}
+
 MF_MATH_INTERNAL double mf_tan(double x)
 {
     double ax = absd(x), res;

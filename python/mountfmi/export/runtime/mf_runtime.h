@@ -168,6 +168,8 @@ typedef struct mf_instance {
     /* caches of eval()/jac() at the current (p, t, x, u); never part of the FMU state */
     int values_valid, jac_valid;
     double *xdot, *y, *w;      /* nx, ny, nw */
+    double *dy;                /* ny: dy/dt at fixed x, u, valid with the values when the
+                                  model has eval_dydt */
     double *J;                 /* (nx+ny) x (nx+nu), column-major */
 
     /* scratch (integrator stages, parameter backup, check values) */

@@ -99,7 +99,10 @@ mf_status mf_update_values(mf_instance *inst, const char *fn) {
     const mf_model *m = inst->model;
     if (inst->values_valid) return MF_OK;
     if (ensure_x(inst, fn) != MF_OK) return MF_ERROR;
-    if (m->eval(inst->p, inst->dyn.time, inst->x, inst->u, inst->xdot, inst->y, inst->w) != 0)
+    if ((m->eval_dydt ? m->eval_dydt(inst->p, inst->dyn.time, inst->x, inst->u, inst->xdot,
+                                     inst->y, inst->w, inst->dy)
+                      : m->eval(inst->p, inst->dyn.time, inst->x, inst->u, inst->xdot, inst->y,
+                                inst->w)) != 0)
         return eval_failed(inst, fn, "eval() returned an error", inst->dyn.time);
     if (!all_finite(inst->xdot, m->nx) || !all_finite(inst->y, m->ny) || !all_finite(inst->w, m->nw))
         return eval_failed(inst, fn, "non-finite result", inst->dyn.time);
@@ -351,7 +354,13 @@ mf_status mf_get_output_derivatives(mf_instance *inst, const char *fn, const uns
        explicit time dependence (sources inside the model): the model's dydt gives it
        exactly (0 for models without explicit time); a model without dydt gets a central
        difference in t (yp - ym over 2 dt, and ym = 0, dt = 1/2 below when dydt exists). */
-    if (m->dydt) {
+    if (m->eval_dydt) {   /* computed with the values */
+        if (mf_update_values(inst, fn) != MF_OK) return MF_ERROR;
+        if (!all_finite(inst->dy, m->ny))
+            return eval_failed(inst, fn, "output time derivative", t);
+        for (j = 0; j < m->ny; j++) yp[j] = inst->dy[j], ym[j] = 0.0;
+        dt = 0.5;
+    } else if (m->dydt) {
         if (m->dydt(inst->p, t, inst->x, inst->u, yp) != 0 || !all_finite(yp, m->ny))
             return eval_failed(inst, fn, "output time derivative", t);
         for (j = 0; j < m->ny; j++) ym[j] = 0.0;

@@ -71,6 +71,13 @@ typedef struct {
        derivatives.  May be NULL (hand-written models): the runtime then takes a central
        difference in t.  Returns 0 on success. */
     int (*dydt)(const double *p, double t, const double *x, const double *u, double *dy);
+
+    /* eval() and dydt() in one pass with their common subexpressions shared (any output
+       may be NULL), or NULL: models whose outputs have explicit time (sources) get it, and
+       the runtime's values cache then holds dy/dt too, so output derivatives cost no
+       second evaluation.  Returns 0 on success. */
+    int (*eval_dydt)(const double *p, double t, const double *x, const double *u,
+                     double *xdot, double *y, double *w, double *dy);
 } mf_model;
 
 extern const mf_model MF_MODEL;
