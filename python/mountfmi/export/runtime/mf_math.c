@@ -1115,6 +1115,16 @@ static int trig_reduce(double ax, mf_dd *r)
     return reduce_large(ax, r);
 }
 
+/* ax = n pi/2 + r for 0 <= ax < inf (no reduction up to pi/4); returns n mod 4 */
+static int quadrant(double ax, mf_dd *r)
+{
+    if (ax <= PIO4) {
+        *r = dd_make(ax, 0.0);
+        return 0;
+    }
+    return trig_reduce(ax, r);
+}
+
 /* sin(rh + rl) for |r| <= pi/4 + 1e-16, relative error < 2^-58 */
 static mf_dd sin_kernel(double rh, double rl)
 {
@@ -1164,12 +1174,7 @@ MF_MATH_INTERNAL double mf_sin(double x)
         return is_nan(x) ? quiet(x) : nan_result();
     if (ax < 0x1p-26) /* +-0, subnormals: x - x^3/6 rounds to x */
         return x;
-    if (ax <= PIO4) {
-        n = 0;
-        r = dd_make(ax, 0.0);
-    } else {
-        n = trig_reduce(ax, &r);
-    }
+    n = quadrant(ax, &r);
     s = (n & 1) ? cos_kernel(r.hi, r.lo) : sin_kernel(r.hi, r.lo);
     res = dd_round(s);
     if (n & 2)
@@ -1186,12 +1191,7 @@ MF_MATH_INTERNAL double mf_cos(double x)
         return is_nan(x) ? quiet(x) : nan_result();
     if (ax < 0x1p-27) /* 1 - x^2/2 rounds to 1 */
         return 1.0;
-    if (ax <= PIO4) {
-        n = 0;
-        r = dd_make(ax, 0.0);
-    } else {
-        n = trig_reduce(ax, &r);
-    }
+    n = quadrant(ax, &r);
     s = (n & 1) ? sin_kernel(r.hi, r.lo) : cos_kernel(r.hi, r.lo);
     res = dd_round(s);
     return (n == 1 || n == 2) ? -res : res;
@@ -1214,12 +1214,7 @@ MF_MATH_INTERNAL void mf_sincos(double x, double *sp, double *cp)
         *cp = mf_cos(x);
         return;
     }
-    if (ax <= PIO4) {
-        n = 0;
-        r = dd_make(ax, 0.0);
-    } else {
-        n = trig_reduce(ax, &r);
-    }
+    n = quadrant(ax, &r);
     s = sin_kernel(r.hi, r.lo);
     c = cos_kernel(r.hi, r.lo);
     rs = dd_round((n & 1) ? c : s);
@@ -1239,12 +1234,7 @@ MF_MATH_INTERNAL double mf_tan(double x)
         return is_nan(x) ? quiet(x) : nan_result();
     if (ax < 0x1p-27) /* x + x^3/3 rounds to x */
         return x;
-    if (ax <= PIO4) {
-        n = 0;
-        r = dd_make(ax, 0.0);
-    } else {
-        n = trig_reduce(ax, &r);
-    }
+    n = quadrant(ax, &r);
     s = sin_kernel(r.hi, r.lo);
     c = cos_kernel(r.hi, r.lo);
     res = (n & 1) ? -dd_round(dd_div(c, s)) : dd_round(dd_div(s, c));
