@@ -40,6 +40,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import textwrap
 import threading
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
@@ -524,12 +525,25 @@ def get(name: str, fmu_dir=None) -> Mount:
     return catalogue(fmu_dir)[name]
 
 
-def help_list(fmu_dir=None, role: Optional[str] = None) -> str:
-    """The mount names for a --help text ("parallel, series, ..."), or why there are
-    none (the verbs' parsers are built even when the catalogue cannot be read)."""
+def help_list(fmu_dir=None, role: Optional[str] = None, detail: str = "names") -> str:
+    """The catalogue for a --help text, or why it cannot be read (the verbs' parsers are
+    built even then). detail: "names" ("parallel, series, ..."), "parameters" ("parallel
+    (K, C); series (...)"), or "paragraph" (a line per mount with its parameters, then the
+    units and start values, for an epilog)."""
     try:
         cat = catalogue(fmu_dir)
     except CatalogueError as exc:
         return f"(the catalogue cannot be read: {exc})"
+    if detail == "parameters":
+        return "; ".join(f"{m.name} ({', '.join(m.names)})" for m in cat) or "(none)"
+    if detail == "paragraph":
+        every = cat.all_parameters()
+        lines = ["Mounts (the catalogue, fmus/manifest.json) and their parameters:"]
+        lines += [f"  {m.name}: {', '.join(m.names)}" for m in cat]
+        units = ", ".join(f"{n} {p.unit}" for n, p in every.items())
+        starts = " ".join(f"{n}={p.start:g}" for n, p in every.items() if p.start is not None)
+        lines += textwrap.wrap(f"Units (SI): {units}; unset parameters take the FMUs' start "
+                               f"values {starts}.", 88)
+        return "\n".join(lines)
     found = cat.with_role(role) if role else cat.names
     return ", ".join(found) or "(none)"

@@ -1342,30 +1342,13 @@ Bad input exits with code 2 and one line on stderr before anything is written.
 """
 
 
-def _catalogue_text() -> str:
-    """The epilog's paragraph on the mounts and their parameters, from the catalogue."""
-    try:
-        cat = _catalogue.catalogue()
-        every = cat.all_parameters()
-        lines = ["Mounts (the catalogue, fmus/manifest.json) and their parameters:"]
-        lines += [f"  {m.name}: {', '.join(m.names)}" for m in cat]
-        units = ", ".join(f"{n} {p.unit}" for n, p in every.items())
-        import textwrap
-        lines += textwrap.wrap(f"Units (SI): {units}; unset parameters take the FMUs' start "
-                               "values " + " ".join(f"{n}={p.start:g}" for n, p in every.items()
-                                                    if p.start is not None) + ".", 88)
-        return "\n".join(lines)
-    except _catalogue.CatalogueError as exc:
-        return f"(the catalogue of mounts cannot be read: {exc})"
-
-
 def register_cli(subparsers) -> None:
     p = subparsers.add_parser(
         "sweep", help="parameter studies through the FMUs (the article's figures by default)",
         description="Transmissibility of the mounts over parameter grids, computed through\n"
                     "the FMUs and checked against the closed form: a tidy table, the\n"
                     "article's figures, a summary; parallel, distributed and resumable.",
-        epilog=_EPILOG.replace("{mounts}", _catalogue_text()),
+        epilog=_EPILOG.replace("{mounts}", _catalogue.help_list(detail="paragraph")),
         formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--mount", nargs="+", action="extend", metavar="MOUNT",
                    help=f"mounts to sweep, one or several of the catalogue's: "

@@ -15,15 +15,6 @@ from .request import (ASSEMBLIES, METHODS, check_fmi, default_fmu_dir, fmu_folde
 from .run import transmissibility
 
 
-def _mount_help() -> str:
-    """The catalogue's mounts with their parameters, for --help."""
-    try:
-        cat = mounts.catalogue()
-        return "; ".join(f"{m.name} ({', '.join(m.names)})" for m in cat)
-    except mounts.CatalogueError as exc:
-        return f"(the catalogue cannot be read: {exc})"
-
-
 def register_cli(subparsers) -> None:
     """The `run` verb: one experiment, CSV out (called by mountfmi.cli)."""
     p = subparsers.add_parser(
@@ -52,7 +43,7 @@ def register_cli(subparsers) -> None:
                         "random. Example: --method stepped-sine")
     p.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
                    help="a parameter of the mount's quarter car, repeatable; the mounts "
-                        f"take: {_mount_help()}. Example: --set C=400")
+                        f"take: {mounts.help_list(detail='parameters')}. Example: --set C=400")
     p.add_argument("--freq", default="0.1:100:200:log", metavar="START:STOP:N:log|lin",
                    help="frequency grid in Hz (default 0.1:100:200:log)")
     p.add_argument("--out", required=True, help="CSV file to write")
