@@ -669,11 +669,17 @@ def input_derivative_pairs(md_xml: bytes, md: ModelDescription) -> dict[str, str
 
 def _open_checked(fp, path: Path, limits: Limits) -> dict:
     """The checked entries of the FMU open as `fp` (FMUError naming it on any refusal)."""
+    return _checked_entries(open_zip(fp, path, limits), path.name, limits)
+
+
+def open_zip(fp, path: Path, limits: Limits) -> zipfile.ZipFile:
+    """The archive open as `fp` after the central-directory limits: FMUError naming it
+    when it is no zip archive or a damaged one (cosim.ssp reuses it for SSP files)."""
     fname = path.name
     try:
         _precheck_central_directory(fp, fname, limits)
         fp.seek(0)
-        z = zipfile.ZipFile(fp)
+        return zipfile.ZipFile(fp)
     except FMUError:
         raise
     except zipfile.BadZipFile as exc:
@@ -684,7 +690,6 @@ def _open_checked(fp, path: Path, limits: Limits) -> dict:
     except Exception as exc:  # noqa: BLE001 - zipfile raises many kinds on damage
         raise FMUError(f"{fname} is a damaged zip archive: "
                        f"{type(exc).__name__}: {exc}") from None
-    return _checked_entries(z, fname, limits)
 
 
 def _open_file(path: Path):

@@ -289,18 +289,7 @@ class _SSPArchive:
             raise SSPError(f"{self.fname}: cannot read it: {exc.strerror or exc}") from None
         try:
             with self._refusals():
-                fmu._precheck_central_directory(self.fp, self.fname, self.limits)
-                self.fp.seek(0)
-                try:
-                    self.z = zipfile.ZipFile(self.fp)
-                except zipfile.BadZipFile as exc:
-                    if not zipfile.is_zipfile(self.path):
-                        raise SSPError(f"{self.fname} is not an SSP file (not a zip "
-                                       "archive, or a truncated one)") from None
-                    raise SSPError(f"{self.fname} is a damaged zip archive: {exc}") from None
-                except Exception as exc:  # noqa: BLE001 - zipfile raises many kinds on damage
-                    raise SSPError(f"{self.fname} is a damaged zip archive: "
-                                   f"{type(exc).__name__}: {exc}") from None
+                self.z = fmu.open_zip(self.fp, self.path, self.limits)
                 self.entries = self._checked_entries()
             self.budget = fmu._Budget(self.limits.max_bytes)
         except BaseException:
