@@ -576,16 +576,28 @@ class Tabulated(Excitation):
         self.dt, self.n = self.period / n, n
         for attr in ("frequencies_hz", "amplitudes", "phases"):
             setattr(self, attr, getattr(signal, attr))
-        m = np.rint(np.asarray(signal.frequencies_hz) * self.period).astype(int)
-        if m.max() >= n // 2:
+        self._m = np.rint(np.asarray(signal.frequencies_hz) * self.period).astype(int)
+        if self._m.max() >= n // 2:
             raise ValueError("table too coarse for the highest line")
-        base = 0.5 * n * np.asarray(signal.amplitudes) * np.exp(1j * np.asarray(signal.phases))
-        w = 2 * np.pi * m / self.period
-        self._tab = []
-        for k in range(orders + 1):
-            X = np.zeros(n // 2 + 1, complex)
-            np.add.at(X, m, base * (1j * w) ** k)
-            self._tab.append(np.fft.irfft(X, n))
+        self.orders = orders
+        self._tab = None
+
+    @property
+    def tables(self) -> list:
+        """The tables of s and its derivatives, made on first use: an engine that never
+        samples the signal (the stitched assembly's source FMU makes it) pays nothing."""
+        if self._tab is None:
+            n = self.n
+            sig = self.signal
+            base = 0.5 * n * np.asarray(sig.amplitudes) * np.exp(1j * np.asarray(sig.phases))
+            w = 2 * np.pi * self._m / self.period
+            tab = []
+            for k in range(self.orders + 1):
+                X = np.zeros(n // 2 + 1, complex)
+                np.add.at(X, self._m, base * (1j * w) ** k)
+                tab.append(np.fft.irfft(X, n))
+            self._tab = tab
+        return self._tab
 
     @property
     def band_hz(self):
@@ -594,8 +606,8 @@ class Tabulated(Excitation):
     def _nth(self, t, n):
         x = t / self.dt
         j = np.rint(x)
-        if n < len(self._tab) and np.all(np.abs(x - j) <= 1e-6):
-            return self._tab[n][np.mod(j.astype(np.int64), self.n)]
+        if n <= self.orders and np.all(np.abs(x - j) <= 1e-6):
+            return self.tables[n][np.mod(j.astype(np.int64), self.n)]
         return self.signal.derivatives(t, n)[n]
 
 
