@@ -72,6 +72,13 @@ typedef struct {
        difference in t.  Returns 0 on success. */
     int (*dydt)(const double *p, double t, const double *x, const double *u, double *dy);
 
+    /* eval() and dydt() in one pass with their common subexpressions shared (any output
+       may be NULL), or NULL: models whose outputs have explicit time (sources) get it, and
+       the runtime's values cache then holds dy/dt too, so output derivatives cost no
+       second evaluation.  Returns 0 on success. */
+    int (*eval_dydt)(const double *p, double t, const double *x, const double *u,
+                     double *xdot, double *y, double *w, double *dy);
+
     /* A base-motion table (MountFMI.FMUs.BaseTable), NULL/0/NULL for every other model:
        the runtime reads resources/<table_file> (rows "time, displacement") at
        instantiation and, before every evaluation at (p, t), writes the natural cubic
