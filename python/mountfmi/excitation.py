@@ -538,9 +538,13 @@ class Table(Excitation):
         return cls(times, values)
 
     def csv_text(self) -> str:
-        """The record as the BaseTable FMU reads it (every double written exactly)."""
-        rows = "".join(f"{t!r},{v!r}\n" for t, v in zip(self.times.tolist(), self.values.tolist()))
-        return "time [s],displacement [m]\n" + rows
+        """The record as the BaseTable FMU reads it (every double written exactly); made
+        once (a million rows take seconds)."""
+        if getattr(self, "_csv", None) is None:
+            rows = "".join(f"{t!r},{v!r}\n"
+                           for t, v in zip(self.times.tolist(), self.values.tolist()))
+            self._csv = "time [s],displacement [m]\n" + rows
+        return self._csv
 
     @property
     def digest(self) -> str:

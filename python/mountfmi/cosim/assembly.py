@@ -523,8 +523,8 @@ def table_fmu(fmu, table) -> Path:
     import zipfile
     from ..cache import private_tmp, write_private
     fmu = Path(fmu)
-    data = fmu.read_bytes()
-    key = hashlib.sha256(data + b"\0" + table.csv_text().encode()).hexdigest()[:20]
+    data, text = fmu.read_bytes(), table.csv_text().encode()
+    key = hashlib.sha256(data + b"\0" + text).hexdigest()[:20]
     folder = private_tmp() / "tables" / key
     out = folder / fmu.name
     if out.is_file():
@@ -536,8 +536,7 @@ def table_fmu(fmu, table) -> Path:
         if "resources/table.csv" not in src.namelist():
             raise AssemblyError(f"{fmu.name} has no resources/table.csv: not a table source FMU")
         for info in src.infolist():
-            body = (table.csv_text().encode() if info.filename == "resources/table.csv"
-                    else src.read(info))
+            body = text if info.filename == "resources/table.csv" else src.read(info)
             dst.writestr(info, body)
     write_private(out, buf.getvalue())
     return out
