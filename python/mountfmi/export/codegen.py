@@ -17,6 +17,7 @@ import xml.etree.ElementTree as ET
 import casadi as ca
 import numpy as np
 
+from .frontend import ModelicaError
 from .structure import ExplicitModel
 
 __all__ = ["GeneratedModel", "generate", "generate3", "build_description", "VariableEntry"]
@@ -145,6 +146,35 @@ def variable_table(m: ExplicitModel) -> list[VariableEntry]:
     return rows
 
 
+def array_sizes(m: ExplicitModel, rows: list[VariableEntry]) -> list[int] | None:
+    """FMI 3 array variables: per row (vr), the number of elements of the array variable
+    that starts there (1 a scalar, 0 a further element of an array, which has no value
+    reference of its own in FMI 3); None for a model without arrays.  An array's
+    elements must be consecutive rows of one kind with the same unit and bounds."""
+    if not m.arrays:
+        return None
+    where = {r.name: vr for vr, r in enumerate(rows)}
+    sizes = [1] * len(rows)
+    for name, elements in m.arrays.items():
+        vrs = [where.get(e) for e in elements]
+        if any(v is None for v in vrs):
+            continue  # not in the variable table (e.g. derivatives that stay states)
+        first = rows[vrs[0]]
+        if (vrs != list(range(vrs[0], vrs[0] + len(vrs)))
+                or any((rows[v].kind, rows[v].unit, rows[v].min, rows[v].max)
+                       != (first.kind, first.unit, first.min, first.max) for v in vrs)):
+            raise ModelicaError(f"{m.name}: the elements of the array {name} are not "
+                                "consecutive variables of one kind, unit and bounds; the FMI 3 "
+                                "export needs them so (one array variable)")
+        if first.kind not in ("parameter", "local", "calculatedParameter"):
+            raise ModelicaError(f"{m.name}: the array {name} is {first.kind}; the FMI 3 export "
+                                "supports arrays of parameters and local variables only")
+        sizes[vrs[0]] = len(vrs)
+        for v in vrs[1:]:
+            sizes[v] = 0
+    return sizes
+
+
 # C's elementary functions -> the runtime's deterministic ones (runtime/mf_math.c): libm's
 # differ between platforms in the last bit, the FMU's results must not.
 DETERMINISTIC_MATH = {"sin": "mf_sin", "cos": "mf_cos", "tan": "mf_tan", "asin": "mf_asin",
@@ -232,6 +262,13 @@ def _model_c(m: ExplicitModel, identifier: str, rows: list[VariableEntry], guid:
         out.append('    {"", MF_TIME, 0, 0, 0, 0, 0},')
     out.append("};")
     out.append("")
+    sizes = array_sizes(m, rows) if time_row else None
+    if sizes is not None:  # FMI 3 array variables (runtime/fmi3.c)
+        out.append("static const int mf_array_size[] = {")
+        out += [f"    {', '.join(map(str, sizes[i:i + 16]))}," for i in range(0, len(sizes), 16)]
+        out.append("    1,  /* time */")
+        out.append("};")
+        out.append("")
     msgs = [msg for _, msg in m.checks]
     out.append("static const char *const mf_check_messages[] = {")
     out += [f"    {_c_string(s)}," for s in msgs] or ['    "",']
@@ -248,6 +285,10 @@ def _model_c(m: ExplicitModel, identifier: str, rows: list[VariableEntry], guid:
         f"    {_fmt(exp.get('StartTime', 0.0))}, {_fmt(exp.get('StopTime', 1.0))}, "
         f"{_fmt(exp.get('Tolerance', 1e-8))}, {_fmt(exp.get('Interval', 1e-3))},",
         "    mf_dydt,",
+    ]
+    if sizes is not None:
+        out.append("    mf_array_size,")
+    out += [
         "};",
         "",
     ]
@@ -452,8 +493,12 @@ def _model_description3(m: ExplicitModel, identifier: str, rows, sparsity, token
     ET.SubElement(mv, "Float64", {"name": "time", "valueReference": str(time_vr),
                                   "description": "Simulation time", "causality": "independent",
                                   "variability": "continuous", "unit": "s"})
+    sizes = array_sizes(m, rows) or [1] * len(rows)
     for vr, r in enumerate(rows):
-        a = {"name": r.name, "valueReference": str(vr)}
+        if sizes[vr] == 0:
+            continue  # an element of the array variable declared at its first element
+        name = r.name[:r.name.index("[")] if sizes[vr] > 1 else r.name
+        a = {"name": name, "valueReference": str(vr)}
         if r.description:
             a["description"] = r.description
         start = None
@@ -479,10 +524,13 @@ def _model_description3(m: ExplicitModel, identifier: str, rows, sparsity, token
         if r.max != math.inf:
             a["max"] = _xml_num(r.max)
         if start is not None:
-            a["start"] = _xml_num(start)
+            a["start"] = (_xml_num(start) if sizes[vr] == 1 else  # arrays: every element
+                          " ".join(_xml_num(rows[vr + k].start) for k in range(sizes[vr])))
         if r.kind == "derivative":
             a["derivative"] = str(r.derivative_of)  # FMI 3: the state's value reference
-        ET.SubElement(mv, "Float64", a)
+        el = ET.SubElement(mv, "Float64", a)
+        if sizes[vr] > 1:
+            ET.SubElement(el, "Dimension", {"start": str(sizes[vr])})
     ms = ET.SubElement(root, "ModelStructure")
     deps = {i - 1: [d - 1 for d in ds] for i, ds in _dependencies(m, rows, sparsity).items()}
 
@@ -500,8 +548,8 @@ def _model_description3(m: ExplicitModel, identifier: str, rows, sparsity, token
         if r.kind == "derivative":
             unknown("ContinuousStateDerivative", vr)
     for vr, r in enumerate(rows):
-        if (r.kind in ("output", "derivative", "calculatedParameter")
-                or (r.kind == "state" and r.start is None)):
+        if sizes[vr] and (r.kind in ("output", "derivative", "calculatedParameter")
+                          or (r.kind == "state" and r.start is None)):
             unknown("InitialUnknown", vr, with_deps=False)
     # Which input is the derivative of which (FMI 3 cannot say it either); no input
     # derivatives in FMI 3 Co-Simulation, hence maxInputDerivativeOrder = 0.

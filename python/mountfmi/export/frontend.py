@@ -66,6 +66,9 @@ class FlatModel:
     input_derivatives: dict[str, str]  # input name -> name of the input that is its der()
     experiment: dict[str, float]
     info: str
+    # Modelica arrays, flattened to scalars named `f[1]` ... `f[n]` (one-dimensional):
+    # array name -> its element names in order (FMI 3 exports each as one array variable)
+    arrays: dict[str, list[str]] = dataclasses.field(default_factory=dict)
 
     def of_kind(self, *kinds: str) -> list[Variable]:
         return [v for v in self.variables.values() if v.kind in kinds]
@@ -90,9 +93,50 @@ def _parse_folder(path: Path) -> mast.Tree:
     """
     text = _package_text(path)
     try:
-        return pymoca.parser.parse(text, bypass_cache=True)
+        with _keep_reductions():
+            return pymoca.parser.parse(text, bypass_cache=True)
+    except ModelicaError:
+        raise
     except Exception as exc:  # pymoca raises several types for syntax errors
         raise ModelicaError(f"cannot parse Modelica library {path}: {exc}") from exc
+
+
+_REDUCE = "__for__"  # operator of a reduction/constructor body: operands [expr, ForIndex...]
+
+
+@contextlib.contextmanager
+def _keep_reductions():
+    """pymoca 0.12's parser drops the iterators of `sum(e for k in 1:n)` and
+    `{e for k in 1:n}` silently (the body stays, with `k` unbound).  Keep them: the
+    body becomes `Expression(operator="__for__", operands=[e, ForIndex, ...])`, which the
+    flattening carries through untouched and `_Converter` expands."""
+    listener = pymoca.parser.ASTListener
+    operands, constructor = listener._function_call_operands, listener.exitPrimary_function_arguments
+
+    def wrap(self, func_args, ops):
+        if func_args is None or not func_args.for_indices():
+            return ops
+        if len(ops) != 1 or len(func_args.for_indices()) != 1:
+            raise ModelicaError("a reduction takes one expression and one `for` clause "
+                                "(e.g. sum(a[k]*b[k] for k in 1:n))")
+        return [mast.Expression(operator=_REDUCE,
+                                operands=[ops[0]] + list(self.ast[func_args.for_indices()[0]]))]
+
+    def call_operands(self, ctx):
+        return wrap(self, ctx.function_arguments(), operands(self, ctx))
+
+    def array_constructor(self, ctx):
+        constructor(self, ctx)
+        ops = wrap(self, ctx.function_arguments(), self.ast[ctx].values)
+        self.ast[ctx] = ops[0] if ops and isinstance(ops[0], mast.Expression) and \
+            ops[0].operator == _REDUCE else self.ast[ctx]
+
+    listener._function_call_operands = call_operands
+    listener.exitPrimary_function_arguments = array_constructor
+    try:
+        yield
+    finally:
+        listener._function_call_operands, listener.exitPrimary_function_arguments = operands, constructor
 
 
 def _strip_within(text: str) -> str:
@@ -246,19 +290,172 @@ _BINARY = {
 }
 
 
-class _Converter:
-    """pymoca expression trees -> CasADi SX, with der(v) mapped to its own symbol."""
+def _is_scalar_dims(dims) -> bool:
+    return all(d is None or (isinstance(d, mast.Primary) and d.value is None)
+               for row in (dims or [[None]]) for d in row)
 
-    def __init__(self, symbols: dict[str, ca.SX], time: ca.SX, constants: dict[str, float]):
+
+def _has_subscripts(ref) -> bool:
+    return any(i is not None for idx in ref.indices for i in (idx or []))
+
+
+_ELEMENTWISE = {".*": "*", "./": "/", ".^": "^", ".+": "+", ".-": "-"}
+_REDUCTIONS = {"sum": lambda a, b: a + b, "product": lambda a, b: a * b,
+               "min": ca.fmin, "max": ca.fmax}
+
+
+class _Converter:
+    """pymoca expression trees -> CasADi SX, with der(v) mapped to its own symbol.
+
+    One-dimensional arrays (`arrays`: name -> element SX) convert to Python lists of
+    SX: element references with constant subscripts (`f[k]` in a `for` equation or a
+    reduction, `f[2]`), whole arrays in elementwise operations, array constructors
+    `{...}` and `{e for k in 1:n}`, `fill`/`zeros`/`ones`/`cat(1, ...)`, `size(a, 1)`
+    and the reductions `sum`,
+    `product`, `min`, `max` of one array or of `e for k in range`."""
+
+    def __init__(self, symbols: dict[str, ca.SX], time: ca.SX, constants: dict[str, float],
+                 arrays: dict[str, list[ca.SX]] | None = None):
         self.symbols = symbols
         self.time = time
         self.constants = constants
+        self.arrays = arrays or {}
+        self.env: dict[str, int] = {}  # for-loop and reduction iterators in scope
         self.derivatives: dict[str, ca.SX] = {}
 
     def der_symbol(self, name: str) -> ca.SX:
         if name not in self.derivatives:
             self.derivatives[name] = ca.SX.sym(f"der({name})")
         return self.derivatives[name]
+
+    # -- constant integers: sizes, subscripts, ranges
+
+    def integer(self, e, what: str) -> int:
+        value = self(e)
+        if isinstance(value, list) or not value.is_constant():
+            raise ModelicaError(f"{what} must be a constant integer expression, not {_text(e)}")
+        f = float(ca.DM(value))
+        if f != int(f):
+            raise ModelicaError(f"{what} must be an integer, not {f:g} ({_text(e)})")
+        return int(f)
+
+    def range_values(self, e) -> list[int]:
+        if isinstance(e, mast.Slice):
+            start = self.integer(e.start, "a range start")
+            stop = self.integer(e.stop, "a range end")
+            step = self.integer(e.step, "a range step")
+            if step == 0:
+                raise ModelicaError(f"a range step of 0 ({_text(e)})")
+            return list(range(start, stop + (1 if step > 0 else -1), step))
+        if isinstance(e, mast.Array):
+            return [self.integer(v, "a range element") for v in e.values]
+        raise ModelicaError(f"unsupported iteration range {_text(e)} (use a:b or a:step:b)")
+
+    def iterate(self, indices, body):
+        """Yield body() for every combination of the iterators (ForIndex list)."""
+        if not indices:
+            yield body()
+            return
+        first, rest = indices[0], indices[1:]
+        if first.name in self.env or first.name in self.symbols or first.name in self.arrays:
+            raise ModelicaError(f"the iterator {first.name} hides another name")
+        for k in self.range_values(first.expression):
+            self.env[first.name] = k
+            try:
+                yield from self.iterate(rest, body)
+            finally:
+                del self.env[first.name]
+
+    # -- references
+
+    def element_name(self, ref) -> str:
+        """The flat name of a reference to one scalar: `x`, `a.b` or `f[3]`."""
+        if not isinstance(ref, mast.ComponentRef) or not _has_subscripts(ref):
+            return _ref_name(ref)
+        base = _ref_name(mast.ComponentRef(name=ref.name, child=ref.child))
+        c = ref
+        while c.child:
+            c = c.child[0]
+            if _has_subscripts(c):
+                raise ModelicaError(f"arrays of components are not supported ({_text(ref)})")
+        subs = ref.indices[0]
+        if len(subs) != 1:
+            raise ModelicaError(f"only one-dimensional arrays are supported ({_text(ref)})")
+        if ref.child:
+            raise ModelicaError(f"arrays of components are not supported ({_text(ref)})")
+        if isinstance(subs[0], mast.Slice):
+            raise ModelicaError(f"slices are not supported ({_text(ref)}); use a for loop")
+        if base not in self.arrays:
+            raise ModelicaError(f"{base} is not an array ({_text(ref)})")
+        k = self.integer(subs[0], f"the subscript of {_text(ref)}")
+        n = len(self.arrays[base])
+        if not 1 <= k <= n:
+            raise ModelicaError(f"subscript {k} out of range 1..{n} in {_text(ref)}")
+        return f"{base}[{k}]"
+
+    def reference(self, e):
+        if isinstance(e, mast.Symbol):
+            name = e.name
+        elif isinstance(e, mast.ComponentRef) and _has_subscripts(e):
+            name = self.element_name(e)
+            base = name[:name.index("[")]
+            return self.arrays[base][int(name[name.index("[") + 1:-1]) - 1]
+        else:
+            name = _ref_name(e)
+        if name in self.env:
+            return ca.SX(float(self.env[name]))
+        if name == "time":
+            return self.time
+        if name in self.symbols:
+            return self.symbols[name]
+        if name in self.arrays:
+            return list(self.arrays[name])
+        if name in self.constants:
+            return ca.SX(self.constants[name])
+        if name in ("pi", "Modelica.Constants.pi"):
+            return ca.SX(math.pi)
+        raise ModelicaError(f"unknown name {name!r}")
+
+    # -- operations on scalars and lists
+
+    @staticmethod
+    def _map(fn, *args):
+        lengths = {len(a) for a in args if isinstance(a, list)}
+        if not lengths:
+            return fn(*args)
+        if len(lengths) > 1:
+            raise ModelicaError(f"arrays of different sizes {sorted(lengths)} in one operation")
+        n = lengths.pop()
+        return [fn(*[a[i] if isinstance(a, list) else a for a in args]) for i in range(n)]
+
+    def binary(self, op, a, b, e):
+        la, lb = isinstance(a, list), isinstance(b, list)
+        if op in _ELEMENTWISE:
+            return self._map(_BINARY[_ELEMENTWISE[op]], a, b)
+        if op in ("+", "-"):
+            if la != lb:
+                raise ModelicaError(f"'{op}' of an array and a scalar in {_text(e)}; "
+                                    f"use '.{op}'")
+            return self._map(_BINARY[op], a, b)
+        if op == "*" and la and lb:  # scalar product of two vectors
+            if len(a) != len(b):
+                raise ModelicaError(f"scalar product of arrays of sizes {len(a)} and {len(b)}"
+                                    f" in {_text(e)}")
+            return self._fold(_REDUCTIONS["sum"], [x * y for x, y in zip(a, b)], e)
+        if op == "*" or (op == "/" and not lb):
+            return self._map(_BINARY[op], a, b)
+        if la or lb:
+            raise ModelicaError(f"'{op}' is not defined for arrays here ({_text(e)})")
+        return _BINARY[op](a, b)
+
+    @staticmethod
+    def _fold(fn, values, e):
+        if not values:
+            raise ModelicaError(f"a reduction over an empty range ({_text(e)})")
+        result = values[0]
+        for v in values[1:]:
+            result = fn(result, v)
+        return result
 
     def __call__(self, e):
         if isinstance(e, (int, float, bool)):
@@ -268,23 +465,29 @@ class _Converter:
                 return ca.SX(float(e.value))
             raise ModelicaError(f"unsupported literal {e.value!r}")
         if isinstance(e, (mast.ComponentRef, str, mast.Symbol)):
-            name = e.name if isinstance(e, mast.Symbol) else _ref_name(e)
-            if name == "time":
-                return self.time
-            if name in self.symbols:
-                return self.symbols[name]
-            if name in self.constants:
-                return ca.SX(self.constants[name])
-            if name in ("pi", "Modelica.Constants.pi"):
-                return ca.SX(math.pi)
-            raise ModelicaError(f"unknown name {name!r}")
+            return self.reference(e)
         if isinstance(e, mast.IfExpression):
-            result = self(e.expressions[-1])
+            result = self(e.expressions[-1])  # this order of evaluation: der() symbols
             for cond, expr in reversed(list(zip(e.conditions, e.expressions[:-1]))):
-                result = ca.if_else(self(cond), self(expr), result)
+                c = self(cond)
+                if isinstance(c, list):
+                    raise ModelicaError(f"an array as the condition of {_text(e)}")
+                result = self._map(lambda a, b, c=c: ca.if_else(c, a, b), self(expr), result)
             return result
+        if isinstance(e, mast.Array):
+            values = [self(v) for v in e.values]
+            if any(isinstance(v, list) for v in values):
+                raise ModelicaError("only one-dimensional arrays are supported "
+                                    f"(nested array constructor {_text(e)})")
+            return values
         if isinstance(e, mast.Expression):
             op, args = e.operator, e.operands
+            if op == _REDUCE:  # {body for k in range}
+                body, indices = args[0], args[1:]
+                values = list(self.iterate(indices, lambda: self(body)))
+                if any(isinstance(v, list) for v in values):
+                    raise ModelicaError(f"only one-dimensional arrays are supported ({_text(e)})")
+                return values
             if not isinstance(op, str):  # function calls carry a ComponentRef
                 op = _ref_name(op)
             if op == "der":
@@ -292,18 +495,50 @@ class _Converter:
                 if not isinstance(target, (mast.ComponentRef, str)):
                     raise ModelicaError("der() of an expression is not supported; "
                                         "introduce a variable for it")
-                return self.der_symbol(_ref_name(target))
+                if isinstance(target, mast.ComponentRef) and not _has_subscripts(target) \
+                        and _ref_name(target) in self.arrays:
+                    return [self.der_symbol(n) for n in
+                            (f"{target.name}[{k + 1}]" for k in
+                             range(len(self.arrays[_ref_name(target)])))]
+                return self.der_symbol(self.element_name(target))
             if op in ("-", "+") and len(args) == 1:
-                return -self(args[0]) if op == "-" else self(args[0])
+                return self._map(lambda a: -a, self(args[0])) if op == "-" else self(args[0])
             if op == "not":
-                return ca.logic_not(self(args[0]))
-            if op in _BINARY and len(args) == 2:
-                return _BINARY[op](self(args[0]), self(args[1]))
+                return self._map(ca.logic_not, self(args[0]))
+            if (op in _BINARY or op in _ELEMENTWISE) and len(args) == 2:
+                return self.binary(op, self(args[0]), self(args[1]), e)
+            if op in _REDUCTIONS and len(args) == 1:
+                values = self(args[0])
+                if isinstance(values, list):
+                    return self._fold(_REDUCTIONS[op], values, e)
+                if op in ("sum", "product"):
+                    raise ModelicaError(f"{op}() of a scalar ({_text(e)})")
+            if op in ("zeros", "ones", "fill"):
+                value = {"zeros": 0.0, "ones": 1.0}.get(op)
+                sizes = args if value is not None else args[1:]
+                if value is None:
+                    value = self(args[0])
+                    if isinstance(value, list):
+                        raise ModelicaError(f"fill() of an array ({_text(e)})")
+                if len(sizes) != 1:
+                    raise ModelicaError(f"only one-dimensional arrays are supported ({_text(e)})")
+                n = self.integer(sizes[0], f"the size in {_text(e)}")
+                return [ca.SX(value) if isinstance(value, float) else value] * n
+            if op == "cat" and len(args) >= 2:
+                if self.integer(args[0], "cat()'s dimension") != 1:
+                    raise ModelicaError(f"only one-dimensional arrays are supported ({_text(e)})")
+                parts = [self(a) for a in args[1:]]
+                if not all(isinstance(p, list) for p in parts):
+                    raise ModelicaError(f"cat() of a scalar ({_text(e)}); write {{x}}")
+                return [v for p in parts for v in p]
+            if op == "size" and len(args) == 2:
+                a = self(args[0])
+                if not isinstance(a, list) or self.integer(args[1], "size()'s dimension") != 1:
+                    raise ModelicaError(f"size() of a one-dimensional array only ({_text(e)})")
+                return ca.SX(float(len(a)))
             if op in _FUNCS:
-                return _FUNCS[op](*[self(a) for a in args])
+                return self._map(_FUNCS[op], *[self(a) for a in args])
             raise ModelicaError(f"unsupported operator or function {op!r}")
-        if isinstance(e, mast.Array):
-            raise ModelicaError("arrays are not supported")
         raise ModelicaError(f"unsupported expression {type(e).__name__}")
 
 
@@ -321,7 +556,12 @@ def _number_or_expr(convert: _Converter, value):
         return None if value.value is None else float(value.value)
     if isinstance(value, (int, float)):
         return float(value)
-    return convert(value)
+    if isinstance(value, ca.SX):  # an element of an array binding, already converted
+        return float(ca.DM(value)) if value.is_constant() else value
+    value = convert(value)
+    if isinstance(value, list):
+        raise ModelicaError("an array value for a scalar variable")
+    return value
 
 
 def flatten(tree: mast.Tree, name: str, fix_scoping: bool = True) -> FlatModel:
@@ -332,6 +572,7 @@ def flatten(tree: mast.Tree, name: str, fix_scoping: bool = True) -> FlatModel:
 
     symbols: dict[str, ca.SX] = {}
     constants: dict[str, float] = {}
+    arrays: dict[str, list[ca.SX]] = {}
     raw = {}
     for sname, s in flat.symbols.items():
         if hasattr(s, "_connector_type"):
@@ -341,62 +582,130 @@ def flatten(tree: mast.Tree, name: str, fix_scoping: bool = True) -> FlatModel:
             raise ModelicaError(f"{name}: variable {sname} of type {type_name} is not supported"
                                 " (Real scalars only)")
         if "constant" in s.prefixes:
+            if not _is_scalar_dims(s.dimensions):
+                raise ModelicaError(f"{name}: constant {sname} is an array; array constants "
+                                    "are not supported")
             val = _attr(s, "value")
             if not isinstance(val, (int, float)):
                 raise ModelicaError(f"{name}: constant {sname} needs a literal value")
             constants[sname] = float(val)
+    sizes = _Converter({}, time, constants)
+    for sname, s in flat.symbols.items():
+        if hasattr(s, "_connector_type") or "constant" in s.prefixes:
             continue
-        symbols[sname] = ca.SX.sym(sname)
-        raw[sname] = s
-    convert = _Converter(symbols, time, constants)
+        if _is_scalar_dims(s.dimensions):
+            symbols[sname] = ca.SX.sym(sname)
+            raw[sname] = s
+            continue
+        dims = [d for row in s.dimensions for d in row]
+        if len(dims) != 1:
+            raise ModelicaError(f"{name}: {sname} has {len(dims)} dimensions; only "
+                                "one-dimensional arrays are supported")
+        try:
+            n = sizes.integer(dims[0], f"the size of {sname}")
+        except ModelicaError as exc:
+            raise ModelicaError(f"{name}: {exc} (array sizes must be literals or "
+                                "constants)") from None
+        if n < 1:
+            raise ModelicaError(f"{name}: {sname} has size {n}; arrays need at least one element")
+        arrays[sname] = []
+        for k in range(1, n + 1):
+            ename = f"{sname}[{k}]"
+            symbols[ename] = ca.SX.sym(ename)
+            arrays[sname].append(symbols[ename])
+            raw[ename] = (s, k, n)
+    convert = _Converter(symbols, time, constants, arrays)
+
+    def element(attr_value, k, n, what):
+        """Element k of an array's attribute or binding: `each`/scalar, {..}, fill()."""
+        if attr_value is None or isinstance(attr_value, mast.Primary):
+            return attr_value
+        value = convert(attr_value)
+        if not isinstance(value, list):
+            return value
+        if len(value) != n:
+            raise ModelicaError(f"{name}: {what} has {len(value)} elements for an array of {n}")
+        return value[k - 1]
 
     variables: dict[str, Variable] = {}
     for sname, s in raw.items():
+        if isinstance(s, tuple):  # an element of an array
+            s, k, n = s
+            view = {a: element(getattr(s, a, None), k, n, f"{a} of {s.name}")
+                    for a in ("value", "start", "min", "max", "unit")}
+        else:
+            view = {a: getattr(s, a, None) for a in ("value", "start", "min", "max", "unit")}
+        val = lambda a: view[a].value if isinstance(view[a], mast.Primary) else view[a]
         pre = s.prefixes
         kind = ("parameter" if "parameter" in pre else "input" if "input" in pre
                 else "output" if "output" in pre else "local")
         var = Variable(
             name=sname, sym=symbols[sname], kind=kind, description=s.comment or "",
-            unit=_attr(s, "unit") or None, final=bool(getattr(s, "final", False)),
+            unit=val("unit") or None, final=bool(getattr(s, "final", False)),
         )
-        lo, hi = _attr(s, "min"), _attr(s, "max")
+        lo, hi = val("min"), val("max")
         var.min = float(lo) if isinstance(lo, (int, float)) else -math.inf
         var.max = float(hi) if isinstance(hi, (int, float)) else math.inf
         if kind == "parameter":
-            var.binding = _number_or_expr(convert, s.value)
+            var.binding = _number_or_expr(convert, view["value"])
             if var.binding is None:
-                var.binding = _number_or_expr(convert, s.start)
+                var.binding = _number_or_expr(convert, view["start"])
             if var.binding is None:
                 raise ModelicaError(f"{name}: parameter {sname} has no value")
         else:
-            var.start = _number_or_expr(convert, s.start)
+            var.start = _number_or_expr(convert, view["start"])
             if "output" in pre and "input" in pre:
                 raise ModelicaError(f"{name}: {sname} is both input and output")
         variables[sname] = var
 
     equations, texts, asserts = [], [], []
-    for eq in flat.equations:
+
+    def where() -> str:
+        return (" (" + ", ".join(f"{k} = {v}" for k, v in convert.env.items()) + ")"
+                if convert.env else "")
+
+    def add(eq):
+        if isinstance(eq, mast.ForEquation):
+            for _ in convert.iterate(eq.indices, lambda: [add(q) for q in eq.equations]):
+                pass
+            return
         if isinstance(eq, mast.Function) and str(eq.name) == "assert" or (
                 getattr(eq, "name", None) is not None and _safe_name(eq) == "assert"):
             cond = convert(eq.arguments[0])
+            if isinstance(cond, list):
+                raise ModelicaError(f"{name}: assert() of an array condition")
             msg = eq.arguments[1] if len(eq.arguments) > 1 else None
             text = msg.value if isinstance(msg, mast.Primary) else "assertion failed"
             asserts.append((cond, str(text)))
-            continue
+            return
         if not isinstance(eq, mast.Equation):
             raise ModelicaError(f"{name}: unsupported equation {type(eq).__name__} "
-                                "(if/for/when equations are not supported)")
+                                "(if/when equations are not supported)")
         lhs, rhs = convert(eq.left), convert(eq.right)
-        text = f"{_text(eq.left)} = {_text(eq.right)}"
-        if ca.simplify(lhs - rhs).is_zero():
-            # pymoca 0.12 resolves a modifier binding of a *variable* (not a parameter),
-            # e.g. `Force force(f=f)`, in the component's own scope: `force.f = force.f`.
-            raise ModelicaError(
-                f"{name}: the equation '{text}' is an identity; pymoca resolves modifier "
-                "bindings of variables in the wrong scope -- write the binding as an "
-                "equation (e.g. `force.f = f;`) instead of a modifier")
-        equations.append(lhs - rhs)
-        texts.append(text)
+        text = f"{_text(eq.left)} = {_text(eq.right)}{where()}"
+        if isinstance(lhs, list) or isinstance(rhs, list):
+            if not (isinstance(lhs, list) and isinstance(rhs, list)):
+                raise ModelicaError(f"{name}: the equation '{text}' sets an array equal to a "
+                                    "scalar")
+            if len(lhs) != len(rhs):
+                raise ModelicaError(f"{name}: the equation '{text}' has arrays of sizes "
+                                    f"{len(lhs)} and {len(rhs)}")
+            pairs = [(a, b, f"{text} [{i + 1}]") for i, (a, b) in enumerate(zip(lhs, rhs))]
+        else:
+            pairs = [(lhs, rhs, text)]
+        for a, b, t in pairs:
+            if ca.simplify(a - b).is_zero():
+                # pymoca 0.12 resolves a modifier binding of a *variable* (not a parameter),
+                # e.g. `Force force(f=f)`, in the component's own scope: `force.f = force.f`.
+                raise ModelicaError(
+                    f"{name}: the equation '{t}' is an identity; pymoca resolves modifier "
+                    "bindings of variables in the wrong scope -- write the binding as an "
+                    "equation (e.g. `force.f = f;`) instead of a modifier")
+            equations.append(a - b)
+            texts.append(t)
+
+    for eq in flat.equations:
+        add(eq)
     if getattr(flat, "initial_equations", None):
         raise ModelicaError(f"{name}: initial equations are not supported; use start values")
 
@@ -417,6 +726,7 @@ def flatten(tree: mast.Tree, name: str, fix_scoping: bool = True) -> FlatModel:
         derivatives=convert.derivatives, equations=equations, equation_text=texts,
         asserts=asserts, input_derivatives=input_derivatives, experiment=experiment,
         info=str(doc.get("info", "")) if isinstance(doc, dict) else "",
+        arrays={a: [f"{a}[{k + 1}]" for k in range(len(e))] for a, e in arrays.items()},
     )
 
 
@@ -433,12 +743,25 @@ def _text(e) -> str:
         return repr(e.value)
     if isinstance(e, mast.Symbol):
         return e.name
+    if isinstance(e, mast.ComponentRef) and _has_subscripts(e):
+        subs = ", ".join(_text(i) for i in e.indices[0])
+        head = f"{e.name}[{subs}]"
+        return head + ("." + _text(e.child[0]) if e.child else "")
     if isinstance(e, (mast.ComponentRef, str)):
         return _ref_name(e)
+    if isinstance(e, mast.Slice):
+        step = "" if isinstance(e.step, mast.Primary) and e.step.value == 1 else f"{_text(e.step)}:"
+        return f"{_text(e.start)}:{step}{_text(e.stop)}"
+    if isinstance(e, mast.Array):
+        return "{" + ", ".join(_text(v) for v in e.values) + "}"
+    if isinstance(e, mast.ForIndex):
+        return f"{e.name} in {_text(e.expression)}"
     if isinstance(e, mast.Expression):
+        if e.operator == _REDUCE:
+            return f"{_text(e.operands[0])} for {', '.join(_text(i) for i in e.operands[1:])}"
         args = [_text(a) for a in e.operands]
         op = e.operator if isinstance(e.operator, str) else _ref_name(e.operator)
-        if op in _BINARY and len(args) == 2:
+        if (op in _BINARY or op in _ELEMENTWISE) and len(args) == 2:
             return f"({args[0]} {op} {args[1]})"
         if op == "-" and len(args) == 1:
             return f"-{args[0]}"

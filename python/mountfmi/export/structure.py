@@ -43,6 +43,7 @@ class ExplicitModel:
     locals: list[tuple[Variable, ca.SX]]  # includes calculated parameters (in p only)
     checks: list[tuple[ca.SX, str]]  # g(p) > 0 must hold
     input_derivatives: dict[str, str]
+    arrays: dict[str, list[str]] = dataclasses.field(default_factory=dict)  # FlatModel.arrays
 
     @property
     def p(self) -> ca.SX:
@@ -497,5 +498,5 @@ def reduce(model: FlatModel, seed: int = 20251013) -> ExplicitModel:
         experiment=model.experiment, t=model.time, parameters=free,
         inputs=model.of_kind("input"), states=state_vars, state_start=starts,
         derivatives=xdot, outputs=outputs, locals=locals_, checks=checks,
-        input_derivatives=model.input_derivatives,
+        input_derivatives=model.input_derivatives, arrays=model.arrays,
     )

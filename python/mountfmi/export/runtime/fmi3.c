@@ -8,8 +8,8 @@
  * symbol names do not clash).
  *
  * Only FMI 3 specifics live here: signatures, the state machine of the 3.0 standard as
- * allowed-state masks (ME section 3.2, CS section 4.2), scalar-only array checks
- * (nValues), the logger adapter and the features this FMU does not have (clocks,
+ * allowed-state masks (ME section 3.2, CS section 4.2), array variables in
+ * Get/SetFloat64 (nValues = total number of elements, MF_MODEL.array_size), the logger adapter and the features this FMU does not have (clocks,
  * Scheduled Execution, configuration mode, event mode in CS, intermediate update).
  *
  * State mapping onto the core:  Instantiated, InitializationMode, EventMode,
@@ -26,6 +26,7 @@
 
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "fmi3Functions.h"
 #include "mf_runtime.h"
@@ -96,8 +97,8 @@ static mf_instance *enter(fmi3Instance c, const char *fn, int mask, int iface) {
     mf_instance *inst = enter(c, fn, (mask), (iface));  \
     if (!inst) return fmi3Error
 
-/* Every variable is a scalar, so the number of values equals the number of value
-   references; an FMI 3 importer passes both. */
+/* Without array variables the number of values equals the number of value references;
+   an FMI 3 importer passes both.  (Models with arrays: expand_arrays below.) */
 static mf_status check_scalar(mf_instance *inst, const char *fn, size_t nvr, size_t nvalues) {
     if (nvr != nvalues)
         return mf_error(inst, "%s: nValues = %zu but nValueReferences = %zu (every variable of "
@@ -277,18 +278,87 @@ fmi3Status fmi3Reset(fmi3Instance c) {
 
 /* ---- getting and setting values ---------------------------------------------------------- */
 
+/* Length of a variable's name without its element subscript: "f[1]" -> 1. */
+static int base_len(const char *name) {
+    const char *b = strchr(name, '[');
+    return b ? (int)(b - name) : (int)strlen(name);
+}
+
+/* Models with array variables: the value references of vr[] expanded to their elements
+   (the standard's serialization: the values of every vr one after the other, an array's
+   elements in row-major order), into buf or, when more than nbuf, a calloc'ed array the
+   caller frees.  nValues must be the total number of elements. */
+static mf_status expand_arrays(mf_instance *inst, const char *fn, const fmi3ValueReference vr[],
+                               size_t nvr, size_t nvalues, unsigned *buf, size_t nbuf,
+                               unsigned **out) {
+    const mf_model *m = inst->model;
+    size_t i, total = 0;
+    unsigned *ev;
+    if (nvr > 0 && !vr)
+        return mf_error(inst, "%s: valueReferences is NULL with nValueReferences = %zu", fn, nvr);
+    for (i = 0; i < nvr; i++) {
+        const mf_variable *v = mf_var(inst, fn, vr[i]);
+        if (!v) return MF_ERROR;
+        if (m->array_size[vr[i]] == 0)
+            return mf_error(inst, "%s: vr %u is not a variable of this FMU (it is the element "
+                            "%s of an array variable, whose value reference is that of its "
+                            "first element)", fn, vr[i], v->name);
+        total += (size_t)m->array_size[vr[i]];
+    }
+    if (total != nvalues) {
+        for (i = 0; i < nvr; i++)
+            if (m->array_size[vr[i]] > 1) break;
+        if (i < nvr) {
+            const mf_variable *v = &m->vars[vr[i]];
+            return mf_error(inst, "%s: nValues = %zu but the %zu value references have %zu "
+                            "values (\"%.*s\", vr %u, is an array of %d)", fn, nvalues, nvr,
+                            total, base_len(v->name), v->name, vr[i], m->array_size[vr[i]]);
+        }
+        return mf_error(inst, "%s: nValues = %zu but nValueReferences = %zu (these variables "
+                        "are scalars)", fn, nvalues, nvr);
+    }
+    ev = total <= nbuf ? buf : (unsigned *)calloc(total, sizeof(unsigned));
+    if (!ev) return mf_error(inst, "%s: out of memory", fn);
+    for (i = 0, total = 0; i < nvr; i++) {
+        int k;
+        for (k = 0; k < m->array_size[vr[i]]; k++) ev[total++] = vr[i] + (unsigned)k;
+    }
+    *out = ev;
+    return MF_OK;
+}
+
+#define EXPAND_BUF 64
+
 fmi3Status fmi3GetFloat64(fmi3Instance c, const fmi3ValueReference vr[], size_t nvr,
                           fmi3Float64 values[], size_t nValues) {
+    unsigned buf[EXPAND_BUF], *ev = NULL;
+    mf_status s;
     ENTER("fmi3GetFloat64", M_GET, BOTH);
-    if (check_scalar(inst, "fmi3GetFloat64", nvr, nValues) != MF_OK) return fmi3Error;
-    return ST(mf_get_real(inst, "fmi3GetFloat64", vr, nvr, values));
+    if (!inst->model->array_size) {
+        if (check_scalar(inst, "fmi3GetFloat64", nvr, nValues) != MF_OK) return fmi3Error;
+        return ST(mf_get_real(inst, "fmi3GetFloat64", vr, nvr, values));
+    }
+    if (expand_arrays(inst, "fmi3GetFloat64", vr, nvr, nValues, buf, EXPAND_BUF, &ev) != MF_OK)
+        return fmi3Error;
+    s = mf_get_real(inst, "fmi3GetFloat64", ev, nValues, values);
+    if (ev != buf) free(ev);
+    return ST(s);
 }
 
 fmi3Status fmi3SetFloat64(fmi3Instance c, const fmi3ValueReference vr[], size_t nvr,
                           const fmi3Float64 values[], size_t nValues) {
+    unsigned buf[EXPAND_BUF], *ev = NULL;
+    mf_status s;
     ENTER("fmi3SetFloat64", M_SET, BOTH);
-    if (check_scalar(inst, "fmi3SetFloat64", nvr, nValues) != MF_OK) return fmi3Error;
-    return ST(mf_set_real(inst, "fmi3SetFloat64", vr, nvr, values));
+    if (!inst->model->array_size) {
+        if (check_scalar(inst, "fmi3SetFloat64", nvr, nValues) != MF_OK) return fmi3Error;
+        return ST(mf_set_real(inst, "fmi3SetFloat64", vr, nvr, values));
+    }
+    if (expand_arrays(inst, "fmi3SetFloat64", vr, nvr, nValues, buf, EXPAND_BUF, &ev) != MF_OK)
+        return fmi3Error;
+    s = mf_set_real(inst, "fmi3SetFloat64", ev, nValues, values);
+    if (ev != buf) free(ev);
+    return ST(s);
 }
 
 /* The other types: no variable of this FMU has them. */

@@ -71,6 +71,12 @@ typedef struct {
        derivatives.  May be NULL (hand-written models): the runtime then takes a central
        difference in t.  Returns 0 on success. */
     int (*dydt)(const double *p, double t, const double *x, const double *u, double *dy);
+
+    /* FMI 3 array variables (Modelica arrays, flattened to consecutive scalars of vars[]):
+       array_size[vr] = number of elements of the array variable whose first element is vr,
+       1 for a scalar, 0 for a further element (no value reference of its own in FMI 3).
+       NULL (FMI 2, and models without arrays): every variable is a scalar. */
+    const int *array_size;
 } mf_model;
 
 extern const mf_model MF_MODEL;
