@@ -35,8 +35,11 @@ types II and III.</li>
 <p>Only the subset of Modelica that the project's exporter (pymoca 0.12 front end) translates
 is used: scalar <code>Real</code> variables, parameters, <code>extends</code> with modifiers,
 <code>connect</code> with <code>flow</code>, <code>der()</code>, <code>time</code>, <code>sin</code>/<code>cos</code>,
-<code>assert</code> on parameters, replaceable model classes. No arrays, functions, events or
-user-defined types (pymoca drops the description strings of variables declared with a
+<code>assert</code> on parameters, replaceable model classes, one-dimensional arrays of a
+constant size (<code>each</code> and array bindings, <code>for</code> equations, constant
+subscripts, <code>sum(e for k in 1:n)</code>: the line parameters <code>f</code>, <code>A</code>,
+<code>phi</code> of the multisine and random sources; FMI 3 arrays, FMI 2 scalars
+<code>f[1]</code> ...). No matrices, functions, events or user-defined types (pymoca drops the description strings of variables declared with a
 user-defined type, so units are given as attributes of <code>Real</code>).</p>
 </html>"));
 end MountFMI;

@@ -100,10 +100,51 @@ class LoadedFMU:
         return [v.name for v in self.md.modelVariables if v.causality == causality]
 
     def variable(self, name: str):
+        """The variable `name`; for an array in FMI 2 (scalars name[1] ... name[n]) its
+        first element, which has the causality and attributes of them all."""
         for v in self.md.modelVariables:
             if v.name == name:
                 return v
+        if self.array_size(name):
+            return self.variable(f"{name}[1]")
         raise FMUError(f"{self.path.name} has no variable {name!r}")
+
+    def has(self, name: str) -> bool:
+        """Whether `name` is a variable, or an array of variables (FMI 2: name[1] ...)."""
+        return name in self.vr or bool(self.array_size(name))
+
+    def array_size(self, name: str) -> int | None:
+        """Elements of the array variable `name` of a Modelica array: in FMI 3 one array
+        variable (its Dimension), in FMI 2, which has no arrays, the scalars name[1] ...
+        name[n]; None when `name` is no array."""
+        if name in self.vr:
+            v = next(v for v in self.md.modelVariables if v.name == name)
+            shape = getattr(v, "shape", None) or ()
+            return int(np.prod(shape)) if shape else None
+        n = 0
+        while f"{name}[{n + 1}]" in self.vr:
+            n += 1
+        return n or None
+
+    def refs(self, name: str, value) -> tuple[list[int], list[float]]:
+        """(value references, values) that set the variable `name` to `value`: a number,
+        or for an array variable a sequence of all its elements (FMI 3: the array's value
+        reference and its values in order; FMI 2: one scalar name[k] per element)."""
+        size = self.array_size(name)
+        if size is None:
+            if name not in self.vr:
+                raise FMUError(f"{self.path.name} has no variable {name!r}")
+            if np.ndim(value) != 0:
+                raise FMUError(f"{self.path.name}: {name} is a scalar, not an array "
+                               f"(given {np.size(value)} values)")
+            return [self.vr[name]], [float(value)]
+        values = np.asarray(value, dtype=float)
+        if values.ndim != 1 or values.size != size:
+            raise FMUError(f"{self.path.name}: {name} is an array of {size} values; given "
+                           f"{'a scalar' if values.ndim == 0 else f'{values.size} values'}")
+        if name in self.vr:  # FMI 3: one array variable
+            return [self.vr[name]], [float(x) for x in values]
+        return ([self.vr[f"{name}[{k + 1}]"] for k in range(size)], [float(x) for x in values])
 
 
 # ------------------------------------------------------------------ limits of a loadable FMU
@@ -1038,12 +1079,15 @@ def provides_directional_derivatives(fmu: LoadedFMU, kind: str = "me") -> bool:
 
 
 def set_parameters(inst, fmu: LoadedFMU, params: dict[str, float]) -> None:
+    """Set parameters by name; an array parameter (FMI 3 array, FMI 2 scalars f[1]...)
+    takes the sequence of all its values (LoadedFMU.refs)."""
     for k, v in params.items():
-        if k not in fmu.vr:
+        if not fmu.has(k):
             raise FMUError(f"{fmu.path.name} has no parameter {k!r}; parameters are "
                            + ", ".join(fmu.names("parameter")))
+        vrs, values = fmu.refs(k, v)
         try:
-            inst.setReal([fmu.vr[k]], [float(v)])
+            inst.setReal(vrs, values)
         except Exception:
             raise FMUError(f"{fmu.path.name}: setting {k} = {v} was refused: "
                            f"{inst.mountfmi_logger.last()}") from None

@@ -16,7 +16,8 @@ import pytest
 from mountfmi import excitation as ex
 from mountfmi import fmu as F
 from mountfmi import mounts
-from mountfmi.cosim.assembly import SOURCE_ENVELOPE, SOURCE_LINES, AssemblyError, base_source
+from mountfmi.cosim.assembly import (LINE_ARRAYS, SOURCE_ENVELOPE, AssemblyError,
+                                     base_source, source_lines)
 from mountfmi.export.catalogue import SIGNALS
 
 FMUS = Path(__file__).resolve().parents[2] / "fmus"
@@ -41,18 +42,19 @@ TIMES = {"pulse": np.linspace(0.0, 0.3, 3001)}
 DEFAULT_TIMES = np.linspace(0.0, 30.0, 3001)
 
 
-def _me(ident, values):
-    lf = F.open_fmu(FMUS / f"{ident}.fmu", "me")
+def _me(ident, values, folder=FMUS):
+    lf = F.open_fmu(folder / f"{ident}.fmu", "me")
     inst = F.instantiate(lf, "me", "source")
     F.initialize(inst, lf, values)
     inst.enterContinuousTimeMode()
     return lf, inst
 
 
-def _evaluate(signal, t):
-    """(s, v, a) of the source FMU that makes `signal`, at the times t."""
+def _evaluate(signal, t, folder=FMUS):
+    """(s, v, a) of the source FMU that makes `signal`, at the times t (FMI 3: folder
+    fmus/fmi3, the same parameter names: the line arrays there are FMI 3 arrays)."""
     kind, values = base_source(signal)
-    lf, inst = _me(mounts.catalogue(FMUS).source(kind), {**SOURCE_ENVELOPE, **values})
+    lf, inst = _me(mounts.catalogue(FMUS).source(kind), {**SOURCE_ENVELOPE, **values}, folder)
     vr = [lf.vr[n] for n in ("s", "v", "a")]
     out = np.empty((3, t.size))
     try:
@@ -86,6 +88,37 @@ def test_source_fmu_is_the_harness_signal(kind):
     want = sig.derivatives(t, 2)
     err = np.max(np.abs(got - want), axis=1) / np.max(np.abs(want), axis=1)
     assert np.all(err <= 1e-12), f"{kind}: s, v, a relative errors {err}"
+
+
+@pytest.mark.parametrize("kind", ["multisine", "random"])
+def test_fmi3_source_fmu_is_the_harness_signal(kind):
+    """The FMI 3 variants, whose line parameters are array variables (f, A, phi)."""
+    sig = SIGNALS_BY_SOURCE[kind]
+    t = DEFAULT_TIMES[::3]
+    got = _evaluate(sig, t, FMUS / "fmi3")
+    want = sig.derivatives(t, 2)
+    err = np.max(np.abs(got - want), axis=1) / np.max(np.abs(want), axis=1)
+    assert np.all(err <= 1e-12), f"{kind} (FMI 3): s, v, a relative errors {err}"
+
+
+def test_line_parameters_come_from_the_source_fmus():
+    """base_source sets the line arrays by the names the FMUs declare: FMI 2 the scalars
+    f[1] ... f[n], FMI 3 one array each; n is the FMU's, not a second list."""
+    assert source_lines(FMUS) == {"multisine": 32, "random": 128}
+    kind, values = base_source(SIGNALS_BY_SOURCE["multisine"])
+    assert kind == "multisine"
+    assert {k: len(values[k]) for k in LINE_ARRAYS} == {"f": 32, "A": 32, "phi": 32}
+    assert values["A"][6:] == [0.0] * 26
+    np.testing.assert_allclose(values["f"][:6], np.array([3, 5, 8, 13, 21, 34]) / 7.0, rtol=1e-15)
+    for folder, refs in ((FMUS, 32), (FMUS / "fmi3", 1)):
+        lf = F.open_fmu(folder / "BaseMultisine.fmu", "me")
+        vrs, vals = lf.refs("f", values["f"])
+        assert len(vrs) == refs and vals == values["f"]
+        assert lf.array_size("A") == 32 and lf.variable("phi").causality == "parameter"
+        with pytest.raises(F.FMUError, match="is an array of 32 values; given 3 values"):
+            lf.refs("A", [1.0, 2.0, 3.0])
+    kind, values = base_source(SIGNALS_BY_SOURCE["random"])
+    assert kind == "random" and len(values["phi"]) == 128
 
 
 @pytest.mark.parametrize("kind", SIGNALS)
@@ -156,7 +189,7 @@ def test_iso8608_road_has_the_psd_of_its_class():
     """One period of the road (126 lines, class C at 20 m/s) from the random source FMU:
     the periodogram on the road's own line grid is Gd(f / v) / v to 1e-9."""
     road = ex.ISO8608Road("C", 20.0, n_min=0.05, n_max=0.3, dn=0.002, seed=11)
-    assert road.frequencies_hz.size <= SOURCE_LINES["random"]
+    assert road.frequencies_hz.size <= source_lines(FMUS)["random"]
     period = road.period
     n = 4096
     t = np.arange(n) * period / n

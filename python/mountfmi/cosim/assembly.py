@@ -38,7 +38,7 @@ from ..parameters import any_mount, check as check_parameters
 
 __all__ = ["AssemblyError", "Component", "Connection", "ExternalInput", "Assembly",
            "FMUInfo", "fmu_info", "quarter_car", "default_fmu_dir", "base_source",
-           "SOURCE_LINES", "SOURCE_ENVELOPE"]
+           "source_lines", "LINE_ARRAYS", "SOURCE_ENVELOPE"]
 
 
 class AssemblyError(ValueError):
@@ -273,7 +273,7 @@ class Assembly:
             loaded = _open_with_retry(Path(c.fmu), f"component {c.name!r}")
             self._fmus[c.name] = loaded
             for p, value in dict(c.parameters).items():
-                if p not in loaded.vr:
+                if not loaded.has(p):
                     params = ", ".join(loaded.names("parameter"))
                     raise AssemblyError(f"{c.name}.{p}: {Path(c.fmu).name} has no parameter "
                                         f"{p!r}; its parameters are {params}")
@@ -281,9 +281,11 @@ class Assembly:
                 if caus not in ("parameter", "input"):
                     raise AssemblyError(f"{c.name}.{p} is a {caus} variable, not a parameter")
                 try:
-                    float(value)
+                    loaded.refs(p, value)  # a number, or all values of an array parameter
                 except (TypeError, ValueError):
                     raise AssemblyError(f"{c.name}.{p} = {value!r} is not a number") from None
+                except FMUError as exc:
+                    raise AssemblyError(f"{c.name}.{p}: {exc}") from None
 
         driven: dict[str, str] = {}
 
@@ -410,11 +412,66 @@ class Assembly:
 
 # --------------------------------------------------------------------- quarter car
 
-#: Lines each line-spectrum source FMU takes (its fixed set of scalar parameters).
-SOURCE_LINES = {"multisine": 32, "random": 128}
+#: The parameter arrays of a line-spectrum source FMU (Modelica `f[n]`, `A[n]`, `phi[n]`:
+#: one FMI 3 array variable each, FMI 2 scalars f[1] ... f[n]); n, the fixed maximum of
+#: lines, is read from each FMU's modelDescription (`source_lines`).
+LINE_ARRAYS = ("f", "A", "phi")
+_LINES_CACHE: dict = {}
 
 
-def base_source(signal) -> tuple[str, dict]:
+def _source_dir(fmu_dir) -> Path:
+    d = Path(fmu_dir) if fmu_dir is not None else default_fmu_dir()
+    if not d.is_dir() and not d.is_absolute():
+        d = Path(__file__).resolve().parents[3] / d
+    return d
+
+
+def _array_size(path: Path, name: str) -> int | None:
+    """Elements of the parameter array `name` in an FMU's modelDescription (FMI 3: the
+    array's Dimension, FMI 2: the scalars name[1] ... name[n]); cached per file version."""
+    st = path.stat()
+    key = (str(path), st.st_mtime_ns, st.st_size, name)
+    if key not in _LINES_CACHE:
+        from ..fmu import read_entry
+        root = ET.fromstring(read_entry(path))
+        mv = root.find("ModelVariables")
+        names = [v.get("name") for v in mv] if mv is not None else []
+        n = None
+        for v in (mv if mv is not None else []):
+            if v.get("name") == name and v.find("Dimension") is not None:
+                n = 1
+                for d in v.findall("Dimension"):
+                    n *= int(d.get("start"))
+        if n is None:
+            k = 0
+            while f"{name}[{k + 1}]" in names:
+                k += 1
+            n = k or None
+        _LINES_CACHE[key] = n
+    return _LINES_CACHE[key]
+
+
+def source_lines(fmu_dir=None) -> dict[str, int]:
+    """The line-spectrum sources of the catalogue in `fmu_dir` (default: fmus/) and the
+    number of lines each takes: signal -> size of its parameter arrays f, A, phi as its
+    modelDescription declares them; sources without them are not listed."""
+    d = _source_dir(fmu_dir)
+    out = {}
+    try:
+        sources = mounts.catalogue(d).sources
+    except mounts.CatalogueError as exc:
+        raise AssemblyError(str(exc)) from None
+    for kind, ident in sources.items():
+        path = d / f"{ident}.fmu"
+        if not path.is_file():
+            continue
+        sizes = {_array_size(path, a) for a in LINE_ARRAYS}
+        if len(sizes) == 1 and None not in sizes:
+            out[kind] = sizes.pop()
+    return out
+
+
+def base_source(signal, fmu_dir=None) -> tuple[str, dict]:
     """(signal, parameters) of the base-motion source FMU that makes `signal`, a harness
     signal of mountfmi.excitation: the catalogue's source of that signal name
     (``__MountFMI(role="baseExcitation", signal=...)``) with these parameter values makes
@@ -423,10 +480,13 @@ def base_source(signal) -> tuple[str, dict]:
     The wrappers map onto the envelope every source shares (Sources.PartialBaseMotion):
     Repeated(period) of Faded(fade_in from 0, t_off, fade_out) of Shifted(delay) of the
     signal, each optional and in that order; Tabulated and Slot stand for what they hold.
-    A multisine goes to the multisine source when it fits in its 32 lines, else to the
+    A multisine goes to the multisine source when it fits in its lines (32), else to the
     random one (128), which makes the random-phase signals (band-limited random, ISO 8608
-    road) of any size up to 128 lines. Anything else is an AssemblyError saying what
-    the source FMUs cannot make.
+    road) of any size up to its lines; the numbers of lines are those of the source FMUs
+    in `fmu_dir` (`source_lines`), and the lines are the values of their parameter arrays
+    ``f``, ``A``, ``phi`` (each a list of all n values, unused lines 0; `fmu.LoadedFMU.refs`
+    sets them as one FMI 3 array or the FMI 2 scalars f[1] ... f[n]). Anything else is an
+    AssemblyError saying what the source FMUs cannot make.
     """
     from .. import excitation as ex
     what = type(signal).__name__
@@ -469,19 +529,21 @@ def base_source(signal) -> tuple[str, dict]:
         amp = np.asarray(sig.amplitudes, float)
         ph = np.asarray(sig.phases, float)
         random = isinstance(sig, (ex.BandLimitedRandom, ex.ISO8608Road))
-        kind = next((k for k, n in SOURCE_LINES.items() if f.size <= n
+        lines = source_lines(fmu_dir)
+        kind = next((k for k, n in lines.items() if f.size <= n
                      and not (random and k == "multisine")), None)
         if kind is None:
+            most = max(lines.items(), key=lambda kv: kv[1], default=None)
             raise AssemblyError(
                 f"{type(sig).__name__} has {f.size} lines; the base-motion source FMUs take "
-                f"at most {max(SOURCE_LINES.values())} (BaseRandom): use fewer lines (the "
-                "random method: a smaller decade_bands) or assembly='stitched-external'")
+                + (f"at most {most[1]} ({mounts.catalogue(_source_dir(fmu_dir)).sources[most[0]]})"
+                   if most else "none (no source FMU with line arrays f, A, phi)")
+                + ": use fewer lines (the random method: a smaller decade_bands) or "
+                "assembly='stitched-external'")
+        n = lines[kind]
         p = {}
-        for k in range(SOURCE_LINES[kind]):
-            on = k < f.size
-            p[f"f{k + 1}"] = float(f[k]) if on else 0.0
-            p[f"A{k + 1}"] = float(amp[k]) if on else 0.0
-            p[f"phi{k + 1}"] = float(ph[k]) if on else 0.0
+        for name, values in zip(LINE_ARRAYS, (f, amp, ph)):
+            p[name] = [float(x) for x in values] + [0.0] * (n - f.size)
         return kind, {**p, **env}
     raise AssemblyError(f"no base-motion source FMU makes {what} "
                         f"({type(sig).__name__} inside); use assembly='stitched-external'")
@@ -552,7 +614,7 @@ def quarter_car(mount: str, assembly: str = "stitched", params: Mapping[str, flo
         if base is None:
             base_c = Component("base", fmus["baseExcitation"], {})
         else:
-            kind, base_p = base_source(base)
+            kind, base_p = base_source(base, d)
             try:
                 ident = m.catalogue.source(kind)
             except mounts.CatalogueError as exc:

@@ -775,11 +775,23 @@ class Master:
     def set_parameters(self, updates: Mapping[str, float]) -> None:
         """Parameter changes ("comp.param" -> value) for the next run (after reset)."""
         for key, value in updates.items():
-            comp, var = self.assembly.resolve(key)
-            caus = self.assembly.fmu(comp).variable(var).causality
+            comp, var = key.split(".", 1) if "." in key else (key, "")
+            names = {c.name for c in self.assembly.components}
+            loaded = self.assembly.fmu(comp) if comp in names else None
+            if loaded is None or var in loaded.vr or not loaded.has(var):
+                comp, var = self.assembly.resolve(key)
+                loaded = self.assembly.fmu(comp)
+            caus = loaded.variable(var).causality
             if caus != "parameter":
                 raise AssemblyError(f"{key} is a {caus} variable, not a parameter")
-            self._overrides[comp][var] = float(value)
+            if loaded.array_size(var):  # all values of an array (FMI 3 array, FMI 2 f[1]...)
+                try:
+                    loaded.refs(var, value)
+                except FMUError as exc:
+                    raise AssemblyError(f"{key}: {exc}") from None
+                self._overrides[comp][var] = tuple(float(x) for x in value)
+            else:
+                self._overrides[comp][var] = float(value)
 
     def parameters(self, comp: str) -> dict[str, float]:
         p = dict(self.assembly.component(comp).parameters)

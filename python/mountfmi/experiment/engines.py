@@ -372,7 +372,7 @@ class _MasterEngine:
         self.slot.target = signal
         source = None
         if self.assembly == "stitched":   # the catalogue's source FMU of this signal
-            kind, values = self._asm_mod.base_source(signal)
+            kind, values = self._asm_mod.base_source(signal, self.fmu_dir)
             source = kind
             values = {**self._asm_mod.SOURCE_ENVELOPE, **values}
         if self.master is None or source != self._source:

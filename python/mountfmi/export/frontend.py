@@ -109,7 +109,8 @@ def _keep_reductions():
     """pymoca 0.12's parser drops the iterators of `sum(e for k in 1:n)` and
     `{e for k in 1:n}` silently (the body stays, with `k` unbound).  Keep them: the
     body becomes `Expression(operator="__for__", operands=[e, ForIndex, ...])`, which the
-    flattening carries through untouched and `_Converter` expands."""
+    flattening carries through untouched and `_Converter` expands.  It also reads the
+    range `a:b:c` as end b, step c; put them right (pinned by tests/export/test_arrays.py)."""
     listener = pymoca.parser.ASTListener
     operands, constructor = listener._function_call_operands, listener.exitPrimary_function_arguments
 
@@ -131,12 +132,23 @@ def _keep_reductions():
         self.ast[ctx] = ops[0] if ops and isinstance(ops[0], mast.Expression) and \
             ops[0].operator == _REDUCE else self.ast[ctx]
 
+    simple = listener.exitSimple_expression
+
+    def range_expression(self, ctx):
+        """`a:b:c` is start a, step b, end c (MLS 3.4.4); pymoca 0.12 makes b the end."""
+        simple(self, ctx)
+        node = self.ast[ctx]
+        if isinstance(node, mast.Slice) and len(ctx.expr()) == 3:
+            node.stop, node.step = node.step, node.stop
+
     listener._function_call_operands = call_operands
     listener.exitPrimary_function_arguments = array_constructor
+    listener.exitSimple_expression = range_expression
     try:
         yield
     finally:
         listener._function_call_operands, listener.exitPrimary_function_arguments = operands, constructor
+        listener.exitSimple_expression = simple
 
 
 def _strip_within(text: str) -> str:
