@@ -108,6 +108,7 @@ class Parameter:
     max: Optional[float]
     description: str
     fmu: str
+    size: int = 1  # elements of an FMI 3 array parameter (start: its first element's)
 
 
 def _float(text):
@@ -143,9 +144,13 @@ def _read_parameters(path: Path) -> tuple:
             t = v
         else:
             continue
-        out.append(Parameter(name, t.get("unit") or "", _float(t.get("start")),
+        size = 1
+        for d in v.findall("Dimension"):   # FMI 3 arrays (FMI 2: scalars f[1] ... f[n])
+            size *= int(d.get("start") or 0)
+        start = (t.get("start") or "").split() or [None]
+        out.append(Parameter(name, t.get("unit") or "", _float(start[0]),
                              _float(t.get("min")), _float(t.get("max")),
-                             v.get("description") or "", path.stem))
+                             v.get("description") or "", path.stem, size))
     return tuple(out)
 
 

@@ -140,6 +140,15 @@ def test_fmi2_has_scalars_and_fmi3_one_array_per_modelica_array(name, n):
         assert v3[s].shape in (None, ()) or not v3[s].shape
 
 
+def test_the_catalogue_reads_array_parameters():
+    from mountfmi import mounts
+    p2 = {p.name: p for p in mounts._read_parameters(FMUS / "BaseRandom.fmu")}
+    p3 = {p.name: p for p in mounts._read_parameters(FMUS / "fmi3" / "BaseRandom.fmu")}
+    assert (p2["f[1]"].start, p2["f[1]"].unit, p2["f[128]"].size) == (1.0, "Hz", 1)
+    assert (p3["f"].start, p3["f"].unit, p3["f"].size, p3["A"].start) == (1.0, "Hz", 128, 0.001)
+    assert p3["offset"].size == 1 and "f[1]" not in p3
+
+
 @pytest.mark.parametrize("name", ["BaseMultisine", "BaseRandom"])
 def test_fmi3_array_fmus_validate(name):
     from fmpy.validation import validate_fmu

@@ -16,6 +16,7 @@
  *     token TOKEN                     FMI 2 GUID / FMI 3 instantiationToken
  *     tolerance HEX                   passed as defined tolerance, start time = grid[0]
  *     parameters|inputs|outputs|states|derivatives N VR...   value references
+ *     parametervalues M               FMI 3 arrays: the parameters' M values (default N)
  *     inputorder K                    CS: input derivatives of order 1..K per step (FMI 2)
  *     outputorder K                   CS: output derivatives of order 1..K (K <= 1)
  *     jacobian N K...                 grid points at which directional derivatives are printed
@@ -80,7 +81,7 @@ typedef struct {
 
 typedef struct {
     char name[256], library[2048], token[256];
-    int version, np, nu, ny, nx, nxd, inorder, outorder, njac, jac[MAXJAC], snap, replay, n, rows;
+    int version, np, npv, nu, ny, nx, nxd, inorder, outorder, njac, jac[MAXJAC], snap, replay, n, rows;
     unsigned pvr[MAXV], uvr[MAXV], yvr[MAXV], xvr[MAXV], dxvr[MAXV];
     double tol, *grid;   /* (n + 1) rows of 1 + 3 nu: t, u, du, ddu */
 } Job;
@@ -350,8 +351,11 @@ static int run_cs(Fmu *f, const Job *j) {
     memcpy(kn + j->nu, j->xvr, j->nx * sizeof(unsigned));
     CK(instantiate(f, j, 1));
     CK(initialize(f, j, 1));
-    CK(get(f, j->pvr, j->np, p));
-    put_values("cs", 0, "p", p, j->np);
+    if (j->npv && f->version == 3)   /* array variables: nValues = their elements */
+        CK(FMI(fmi3GetFloat64, f->inst, j->pvr, (size_t)j->np, p, (size_t)j->npv));
+    else
+        CK(get(f, j->pvr, j->np, p));
+    put_values("cs", 0, "p", p, j->npv ? j->npv : j->np);
     CK(get(f, j->yvr, j->ny, y));
     put_values("cs", 0, "y", y, j->ny);
     for (k = 0; k < j->n; k++) {
@@ -478,6 +482,10 @@ static int parse(Job *j, char *line) {
     }
     if (!strcmp(key, "version")) j->version = atoi(tok[0]);
     else if (!strcmp(key, "tolerance")) j->tol = hexval(tok[0]);
+    else if (!strcmp(key, "parametervalues")) {
+        j->npv = atoi(tok[0]);
+        return j->npv < 0 || j->npv > MAXV ? -1 : 0;
+    }
     else if (!strcmp(key, "inputorder")) j->inorder = atoi(tok[0]);
     else if (!strcmp(key, "outputorder")) j->outorder = atoi(tok[0]);
     else if (!strcmp(key, "snapshot") && n == 2) {

@@ -78,6 +78,7 @@ class Spec:
     pairs: dict[str, str]      # position input -> its velocity input
     input_order: int           # FMI 2 input derivatives set per step (0..2)
     output_order: int          # output derivatives read per step (0..1)
+    parameter_values: int | None = None   # FMI 3 array parameters: their elements in all
 
 
 def read_spec(version: str, fmu: Path) -> Spec:
@@ -106,6 +107,8 @@ def read_spec(version: str, fmu: Path) -> Spec:
         state_vars = [by_vr[int(d.get("derivative"))] for d in der_vars]
         token = root.get("instantiationToken")
     vs = [attrs(v) for v in svs]
+    sizes = [math.prod(int(d.get("start")) for d in v.findall("Dimension")) for v in svs
+             if v.get("causality") in ("parameter", "calculatedParameter")]
     experiment = root.find("DefaultExperiment")
     return Spec(
         key=f"{version}/{fmu.stem}", fmu=fmu, version=int(version[-1]),
@@ -120,7 +123,8 @@ def read_spec(version: str, fmu: Path) -> Spec:
         states=[(v.get("name"), int(v.get("valueReference"))) for v in state_vars],
         derivatives=[int(v.get("valueReference")) for v in der_vars],
         pairs=pairs, input_order=order,
-        output_order=min(1, int(cs.get("maxOutputDerivativeOrder", "0"))))
+        output_order=min(1, int(cs.get("maxOutputDerivativeOrder", "0"))),
+        parameter_values=sum(sizes) if sum(sizes) != len(sizes) else None)
 
 
 def input_grid(spec: Spec, steps: int = STEPS, h: float = H) -> list[list[float]]:
@@ -153,6 +157,8 @@ def job_text(spec: Spec, library: str, grid: list[list[float]] | None = None) ->
                      ("outputs", [o[1] for o in spec.outputs]),
                      ("states", [s[1] for s in spec.states]), ("derivatives", spec.derivatives)):
         lines.append(" ".join([key, str(len(vrs)), *map(str, vrs)]))
+        if key == "parameters" and spec.parameter_values is not None:
+            lines.append(f"parametervalues {spec.parameter_values}")
     lines += [f"inputorder {spec.input_order}", f"outputorder {spec.output_order}",
               " ".join(["jacobian", str(len(JACOBIAN_AT)), *map(str, JACOBIAN_AT)]),
               f"snapshot {SNAPSHOT_AT} {REPLAY}", f"grid {len(grid) - 1}"]
@@ -407,7 +413,8 @@ def fmpy_cs_text(spec: Spec, folder: Path) -> str:
             return y, fmu.getRealOutputDerivatives(yvr, [1] * len(yvr))
         return y, fmu.getOutputDerivatives(yvr, [1] * len(yvr))
 
-    put(0, "p", get(spec.parameters))
+    put(0, "p", get(spec.parameters) if spec.parameter_values is None
+        else fmu.getFloat64(spec.parameters, spec.parameter_values))
     put(0, "y", get(yvr))
     state, record = None, []
     for k in range(len(grid) - 1):

@@ -472,7 +472,9 @@ def _model_description3(m: ExplicitModel, identifier: str, rows, sparsity, token
                         generation_tool: str, described: dict | None = None) -> str:
     """FMI 3.0 modelDescription.xml: the same variables and value references as FMI 2
     (vr = position in the variable table) plus the independent variable `time` at
-    vr = len(rows); ModelStructure refers to value references."""
+    vr = len(rows); ModelStructure refers to value references.  A Modelica array (FMI 2:
+    scalars f[1] ... f[n] at consecutive vrs) is one array variable `f` with a
+    <Dimension> at the vr of its first element (`array_sizes`)."""
     time_vr = len(rows)
     root = ET.Element("fmiModelDescription", {
         "fmiVersion": "3.0", "modelName": m.name, "instantiationToken": token,
