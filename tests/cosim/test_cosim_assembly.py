@@ -41,9 +41,10 @@ def test_stitched_base_is_the_catalogue_source_of_the_signal():
     base = a.component("base")
     assert Path(base.fmu).name == "BaseMultisine.fmu"
     p = base.parameters
-    assert (p["f1"], p["f2"], p["f3"], p["f4"]) == (0.5, 1.5, 3.5, 0.0)
-    assert (p["A3"], p["A4"], p["A32"]) == (0.01, 0.0, 0.0)
-    assert (p["phi2"], p["fade_in"], p["t_off"]) == (ms.phases[1], 1.5, -1.0)
+    # the line arrays f, A, phi: all 32 values (FMI 2 f[1]..f[32], FMI 3 one array)
+    assert p["f"][:4] == [0.5, 1.5, 3.5, 0.0] and len(p["f"]) == 32
+    assert (p["A"][2], p["A"][3], p["A"][31]) == (0.01, 0.0, 0.0)
+    assert (p["phi"][1], p["fade_in"], p["t_off"]) == (ms.phases[1], 1.5, -1.0)
     blr = BandLimitedRandom(1e-3, 1.0, 10.0, df=0.1)     # 91 lines: over 32, within 128
     assert Path(quarter_car("series", "stitched", fmu_dir=FMUS, base=blr)
                 .component("base").fmu).name == "BaseRandom.fmu"

@@ -213,3 +213,27 @@ def test_too_many_lines_is_a_clear_error():
         base_source(ex.Pulse(1e-3, 0.01, kind="velocity"))
     with pytest.raises(AssemblyError, match="t_on"):
         base_source(ex.Faded(ex.Sine(1e-3, 1.0), 1.0, t_on=0.5))
+
+
+@pytest.mark.parametrize("folder", ["", "fmi3"])
+def test_master_sets_and_resets_the_line_arrays(folder):
+    """The co-simulation master sets the line arrays as the FMU has them (FMI 2 scalars
+    f[k], FMI 3 arrays), also through reset(parameters=) with another signal's lines."""
+    from mountfmi.cosim import Assembly, Component, Master
+    first = ex.Multisine(7.0, (3, 5, 8, 13, 21, 34), 1e-3)
+    second = ex.Multisine(5.0, (1, 2, 4), 2e-3)
+    kind, values = base_source(first)
+    path = FMUS / folder / f"{mounts.catalogue(FMUS).source(kind)}.fmu"
+    a = Assembly([Component("base", path, {**SOURCE_ENVELOPE, **values})], [])
+    t = np.arange(1, 201) * 0.01
+    with Master(a, step=0.01) as m:
+        r1 = m.run(2.0, ["base.s"])
+        _, values2 = base_source(second)
+        m.reset(parameters={f"base.{k}": values2[k] for k in LINE_ARRAYS})
+        r2 = m.run(2.0, ["base.s"])
+        with pytest.raises(AssemblyError, match="array of 32 values; given 3"):
+            m.set_parameters({"base.f": [1.0, 2.0, 3.0]})
+    for sig, r in ((first, r1), (second, r2)):
+        want = sig.derivatives(t, 0)[0]
+        got = np.asarray(r["base.s"])[-t.size:]
+        assert np.max(np.abs(got - want)) <= 1e-12 * np.max(np.abs(want))

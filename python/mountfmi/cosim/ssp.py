@@ -183,8 +183,15 @@ def write_ssp(assembly: Assembly, path: str | os.PathLike, *, parameters: str = 
                 sig = etree.SubElement(ann, f"{{{MF_NS}}}Signal", nsmap={"mf": MF_NS})
                 sig.text = text
 
-    all_params = [(f"{c.name}.{k}", v) for c in assembly.components
-                  for k, v in dict(c.parameters).items()]
+    # an array parameter (the sources' lines f, A, phi) as its elements f[1] ... f[n]:
+    # SSP 1.0 has scalars only, and these are the FMI 2 FMUs' names
+    all_params = []
+    for c in assembly.components:
+        for k, v in dict(c.parameters).items():
+            if np.ndim(v) == 0:
+                all_params.append((f"{c.name}.{k}", v))
+            else:
+                all_params += [(f"{c.name}.{k}[{i + 1}]", x) for i, x in enumerate(v)]
     ssv_bytes = None
     if all_params:
         pbs = etree.SubElement(system, _q("ssd", "ParameterBindings"))
