@@ -447,7 +447,8 @@ def fmpy_cs_text(spec: Spec, folder: Path) -> str:
 
 
 @pytest.mark.parametrize("key", ["fmi2/SeriesMount", "fmi2/QuarterCarTypeII",
-                                 "fmi3/SeriesMount", "fmi3/QuarterCarTypeII"])
+                                 "fmi3/SeriesMount", "fmi3/QuarterCarTypeII",
+                                 "fmi3/BaseRandom"])   # FMI 3 array parameters
 def test_driver_calls_match_fmpy(key, specs, extracted, host_run):
     """The host driver's Co-Simulation numbers equal an independent fmpy run of the same
     binary with the same calls: the driver drives the FMUs correctly."""

@@ -286,8 +286,7 @@ def _model_c(m: ExplicitModel, identifier: str, rows: list[VariableEntry], guid:
         f"{_fmt(exp.get('Tolerance', 1e-8))}, {_fmt(exp.get('Interval', 1e-3))},",
         "    mf_dydt,",
     ]
-    if sizes is not None:
-        out.append("    mf_array_size,")
+    out.append("    mf_array_size," if sizes is not None else "    NULL,  /* no array variables */")
     out += [
         "};",
         "",

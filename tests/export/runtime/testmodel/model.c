@@ -86,4 +86,5 @@ const mf_model MF_MODEL = {
     start,
     0.0, 10.0, 1e-8, 0.01,
     0,                     /* no dydt (NULL): the runtime differences in time */
+    0,                     /* no array variables (NULL) */
 };

@@ -44,4 +44,5 @@ const mf_model MF_MODEL = {
     start,
     0.0, 1.0, 0.0, 0.01,   /* default_tolerance 0 -> runtime fallback 1e-8 */
     0,                     /* no dydt (NULL): the runtime differences in time */
+    0,                     /* no array variables (NULL) */
 };
