@@ -72,6 +72,13 @@ typedef struct {
        difference in t.  Returns 0 on success. */
     int (*dydt)(const double *p, double t, const double *x, const double *u, double *dy);
 
+    /* eval() and dydt() in one pass with their common subexpressions shared (any output
+       may be NULL), or NULL: models whose outputs have explicit time (sources) get it, and
+       the runtime's values cache then holds dy/dt too, so output derivatives cost no
+       second evaluation.  Returns 0 on success. */
+    int (*eval_dydt)(const double *p, double t, const double *x, const double *u,
+                     double *xdot, double *y, double *w, double *dy);
+
     /* FMI 3 array variables (Modelica arrays, flattened to consecutive scalars of vars[]):
        array_size[vr] = number of elements of the array variable whose first element is vr,
        1 for a scalar, 0 for a further element (no value reference of its own in FMI 3).
