@@ -16,8 +16,8 @@ import pytest
 from mountfmi import excitation as ex
 from mountfmi import fmu as F
 from mountfmi import mounts
-from mountfmi.cosim.assembly import (SOURCE_ENVELOPE, SOURCE_LINES, AssemblyError, base_source,
-                                     base_table, table_fmu)
+from mountfmi.cosim.assembly import (LINE_ARRAYS, SOURCE_ENVELOPE, AssemblyError, base_source,
+                                     base_table, source_lines, table_fmu)
 from mountfmi.export.catalogue import SIGNALS
 
 FMUS = Path(__file__).resolve().parents[2] / "fmus"
@@ -56,10 +56,10 @@ TIMES = {"pulse": np.linspace(0.0, 0.3, 3001), "table": np.linspace(0.0, 10.0, 3
 DEFAULT_TIMES = np.linspace(0.0, 30.0, 3001)
 
 
-def _path(signal, kind):
+def _path(signal, kind, folder=FMUS):
     """The source FMU that plays `signal`: the catalogue's, or for a table its copy with
     the record in resources/ (what quarter_car runs)."""
-    path = FMUS / f"{mounts.catalogue(FMUS).source(kind)}.fmu"
+    path = folder / f"{mounts.catalogue(FMUS).source(kind)}.fmu"
     return table_fmu(path, base_table(signal)) if kind == "table" else path
 
 
@@ -71,10 +71,11 @@ def _me(path, values):
     return lf, inst
 
 
-def _evaluate(signal, t):
-    """(s, v, a) of the source FMU that makes `signal`, at the times t."""
+def _evaluate(signal, t, folder=FMUS):
+    """(s, v, a) of the source FMU that makes `signal`, at the times t (FMI 3: folder
+    fmus/fmi3, the same parameter names: the line arrays there are FMI 3 arrays)."""
     kind, values = base_source(signal)
-    lf, inst = _me(_path(signal, kind), {**SOURCE_ENVELOPE, **values})
+    lf, inst = _me(_path(signal, kind, folder), {**SOURCE_ENVELOPE, **values})
     vr = [lf.vr[n] for n in ("s", "v", "a")]
     out = np.empty((3, t.size))
     try:
@@ -108,6 +109,37 @@ def test_source_fmu_is_the_harness_signal(kind):
     want = sig.derivatives(t, 2)
     err = np.max(np.abs(got - want), axis=1) / np.max(np.abs(want), axis=1)
     assert np.all(err <= 1e-12), f"{kind}: s, v, a relative errors {err}"
+
+
+@pytest.mark.parametrize("kind", ["multisine", "random"])
+def test_fmi3_source_fmu_is_the_harness_signal(kind):
+    """The FMI 3 variants, whose line parameters are array variables (f, A, phi)."""
+    sig = SIGNALS_BY_SOURCE[kind]
+    t = DEFAULT_TIMES[::3]
+    got = _evaluate(sig, t, FMUS / "fmi3")
+    want = sig.derivatives(t, 2)
+    err = np.max(np.abs(got - want), axis=1) / np.max(np.abs(want), axis=1)
+    assert np.all(err <= 1e-12), f"{kind} (FMI 3): s, v, a relative errors {err}"
+
+
+def test_line_parameters_come_from_the_source_fmus():
+    """base_source sets the line arrays by the names the FMUs declare: FMI 2 the scalars
+    f[1] ... f[n], FMI 3 one array each; n is the FMU's, not a second list."""
+    assert source_lines(FMUS) == {"multisine": 32, "random": 128}
+    kind, values = base_source(SIGNALS_BY_SOURCE["multisine"])
+    assert kind == "multisine"
+    assert {k: len(values[k]) for k in LINE_ARRAYS} == {"f": 32, "A": 32, "phi": 32}
+    assert values["A"][6:] == [0.0] * 26
+    np.testing.assert_allclose(values["f"][:6], np.array([3, 5, 8, 13, 21, 34]) / 7.0, rtol=1e-15)
+    for folder, refs in ((FMUS, 32), (FMUS / "fmi3", 1)):
+        lf = F.open_fmu(folder / "BaseMultisine.fmu", "me")
+        vrs, vals = lf.refs("f", values["f"])
+        assert len(vrs) == refs and vals == values["f"]
+        assert lf.array_size("A") == 32 and lf.variable("phi").causality == "parameter"
+        with pytest.raises(F.FMUError, match="is an array of 32 values; given 3 values"):
+            lf.refs("A", [1.0, 2.0, 3.0])
+    kind, values = base_source(SIGNALS_BY_SOURCE["random"])
+    assert kind == "random" and len(values["phi"]) == 128
 
 
 @pytest.mark.parametrize("kind", SIGNALS)
@@ -178,7 +210,7 @@ def test_iso8608_road_has_the_psd_of_its_class():
     """One period of the road (126 lines, class C at 20 m/s) from the random source FMU:
     the periodogram on the road's own line grid is Gd(f / v) / v to 1e-9."""
     road = ex.ISO8608Road("C", 20.0, n_min=0.05, n_max=0.3, dn=0.002, seed=11)
-    assert road.frequencies_hz.size <= SOURCE_LINES["random"]
+    assert road.frequencies_hz.size <= source_lines(FMUS)["random"]
     period = road.period
     n = 4096
     t = np.arange(n) * period / n
@@ -202,3 +234,27 @@ def test_too_many_lines_is_a_clear_error():
         base_source(ex.Pulse(1e-3, 0.01, kind="velocity"))
     with pytest.raises(AssemblyError, match="t_on"):
         base_source(ex.Faded(ex.Sine(1e-3, 1.0), 1.0, t_on=0.5))
+
+
+@pytest.mark.parametrize("folder", ["", "fmi3"])
+def test_master_sets_and_resets_the_line_arrays(folder):
+    """The co-simulation master sets the line arrays as the FMU has them (FMI 2 scalars
+    f[k], FMI 3 arrays), also through reset(parameters=) with another signal's lines."""
+    from mountfmi.cosim import Assembly, Component, Master
+    first = ex.Multisine(7.0, (3, 5, 8, 13, 21, 34), 1e-3)
+    second = ex.Multisine(5.0, (1, 2, 4), 2e-3)
+    kind, values = base_source(first)
+    path = FMUS / folder / f"{mounts.catalogue(FMUS).source(kind)}.fmu"
+    a = Assembly([Component("base", path, {**SOURCE_ENVELOPE, **values})], [])
+    t = np.arange(1, 201) * 0.01
+    with Master(a, step=0.01) as m:
+        r1 = m.run(2.0, ["base.s"])
+        _, values2 = base_source(second)
+        m.reset(parameters={f"base.{k}": values2[k] for k in LINE_ARRAYS})
+        r2 = m.run(2.0, ["base.s"])
+        with pytest.raises(AssemblyError, match="array of 32 values; given 3"):
+            m.set_parameters({"base.f": [1.0, 2.0, 3.0]})
+    for sig, r in ((first, r1), (second, r2)):
+        want = sig.derivatives(t, 0)[0]
+        got = np.asarray(r["base.s"])[-t.size:]
+        assert np.max(np.abs(got - want)) <= 1e-12 * np.max(np.abs(want))

@@ -43,6 +43,7 @@ class ExplicitModel:
     locals: list[tuple[Variable, ca.SX]]  # includes calculated parameters (in p only)
     checks: list[tuple[ca.SX, str]]  # g(p) > 0 must hold
     input_derivatives: dict[str, str]
+    arrays: dict[str, list[str]] = dataclasses.field(default_factory=dict)  # FlatModel.arrays
     table: dict | None = None  # FlatModel.table: inputs the runtime fills from a table
 
     @property
@@ -506,5 +507,5 @@ def reduce(model: FlatModel, seed: int = 20251013) -> ExplicitModel:
         experiment=model.experiment, t=model.time, parameters=free,
         inputs=_inputs_in_order(model), states=state_vars, state_start=starts,
         derivatives=xdot, outputs=outputs, locals=locals_, checks=checks,
-        input_derivatives=model.input_derivatives, table=model.table,
+        input_derivatives=model.input_derivatives, arrays=model.arrays, table=model.table,
     )

@@ -79,6 +79,12 @@ typedef struct {
     int (*eval_dydt)(const double *p, double t, const double *x, const double *u,
                      double *xdot, double *y, double *w, double *dy);
 
+    /* FMI 3 array variables (Modelica arrays, flattened to consecutive scalars of vars[]):
+       array_size[vr] = number of elements of the array variable whose first element is vr,
+       1 for a scalar, 0 for a further element (no value reference of its own in FMI 3).
+       NULL (FMI 2, and models without arrays): every variable is a scalar. */
+    const int *array_size;
+
     /* A base-motion table (MountFMI.FMUs.BaseTable), NULL/0/NULL for every other model:
        the runtime reads resources/<table_file> (rows "time, displacement") at
        instantiation and, before every evaluation at (p, t), writes the natural cubic

@@ -87,5 +87,6 @@ const mf_model MF_MODEL = {
     0.0, 10.0, 1e-8, 0.01,
     0,                     /* no dydt (NULL): the runtime differences in time */
     0,                     /* no eval_dydt (NULL) */
+    0,                     /* no array variables (NULL) */
     0, 0, 0,               /* no table */
 };
