@@ -177,10 +177,10 @@ def test_the_road_source_fmu_drives_the_car_with_the_same_road(fmus):
     """simulate_road(road_fmu=BaseRoad.fmu): the road is a second FMU of the co-simulation
     (its s, v into s_road, v_road), made from class, speed, band and seed: the car's
     outputs are those of the harness road as an external input to 1e-6 of each range
-    (measured 1.3e-7: the two ways of following the road over a 1 ms step, the exact
+    (measured 4.0e-7: the two ways of following the road over a 1 ms step, the exact
     Taylor polynomial of the harness road and the cubic through the source FMU's s, v
-    and output derivatives, differ by (w h)^4 terms of its 57 Hz lines: 5e-10 at a quarter
-    of the step), the metrics to
+    and output derivatives, differ by (w h)^4 terms of its 57 Hz lines: 1.5e-9 at a
+    quarter of the step), the metrics to
     1e-6; a signal that is not a road is refused."""
     road = ISO8608Road("C", 20.0, dn=0.01, seed=1)
     car = fmus[twomass.fmu_name("typeII")]

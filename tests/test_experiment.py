@@ -181,9 +181,9 @@ def test_random_iso8608_road():
 def test_random_iso8608_road_on_the_stitched_assembly():
     """The road from the road source FMU (BaseRoad makes each Welch band's ISO 8608 road,
     up to 300 lines, from class, speed, band and seed) through the mount and Body FMUs:
-    within the random method's tolerance (measured 0.27 %, 1.27 deg), and the same curve
+    within the random method's tolerance (measured 0.35 %, 0.75 deg), and the same curve
     as the stitched-external car driven by the harness's own road, to 1e-9 (measured
-    5e-15): the FMU's road is the harness's."""
+    7e-15): the FMU's road is the harness's."""
     f = np.geomspace(2.0, 20, 12)
     kw = dict(method="random", signal="iso8608", decade_bands=1.5)
     res = E.transmissibility("parallel", f, assembly="stitched", **kw)

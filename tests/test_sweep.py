@@ -97,7 +97,7 @@ def test_stitched_sweeps_ship_every_base_motion_source():
     assert names[:2] == ["SeriesMount.fmu", "Body.fmu"]
     assert set(names[2:]) == {"BaseExcitation.fmu", "BaseMultisine.fmu", "BaseRandom.fmu",
                               "BaseLogChirp.fmu", "BaseLinearChirp.fmu", "BasePulse.fmu",
-                              "BaseRoad.fmu"}
+                              "BaseTable.fmu", "BaseRoad.fmu"}
     assert sweep.required_fmus("series", "stitched-external") == names[:2]
     assert sweep.required_fmus("series", "stitched", fmi=3) == ["fmi3/" + n for n in names]
 

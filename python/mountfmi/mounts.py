@@ -40,6 +40,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import textwrap
 import threading
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
@@ -108,6 +109,7 @@ class Parameter:
     max: Optional[float]
     description: str
     fmu: str
+    size: int = 1  # elements of an FMI 3 array parameter (start: its first element's)
 
 
 def _float(text):
@@ -143,9 +145,13 @@ def _read_parameters(path: Path) -> tuple:
             t = v
         else:
             continue
-        out.append(Parameter(name, t.get("unit") or "", _float(t.get("start")),
+        size = 1
+        for d in v.findall("Dimension"):   # FMI 3 arrays (FMI 2: scalars f[1] ... f[n])
+            size *= int(d.get("start") or 0)
+        start = (t.get("start") or "").split() or [None]
+        out.append(Parameter(name, t.get("unit") or "", _float(start[0]),
                              _float(t.get("min")), _float(t.get("max")),
-                             v.get("description") or "", path.stem))
+                             v.get("description") or "", path.stem, size))
     return tuple(out)
 
 
@@ -524,12 +530,25 @@ def get(name: str, fmu_dir=None) -> Mount:
     return catalogue(fmu_dir)[name]
 
 
-def help_list(fmu_dir=None, role: Optional[str] = None) -> str:
-    """The mount names for a --help text ("parallel, series, ..."), or why there are
-    none (the verbs' parsers are built even when the catalogue cannot be read)."""
+def help_list(fmu_dir=None, role: Optional[str] = None, detail: str = "names") -> str:
+    """The catalogue for a --help text, or why it cannot be read (the verbs' parsers are
+    built even then). detail: "names" ("parallel, series, ..."), "parameters" ("parallel
+    (K, C); series (...)"), or "paragraph" (a line per mount with its parameters, then the
+    units and start values, for an epilog)."""
     try:
         cat = catalogue(fmu_dir)
     except CatalogueError as exc:
         return f"(the catalogue cannot be read: {exc})"
+    if detail == "parameters":
+        return "; ".join(f"{m.name} ({', '.join(m.names)})" for m in cat) or "(none)"
+    if detail == "paragraph":
+        every = cat.all_parameters()
+        lines = ["Mounts (the catalogue, fmus/manifest.json) and their parameters:"]
+        lines += [f"  {m.name}: {', '.join(m.names)}" for m in cat]
+        units = ", ".join(f"{n} {p.unit}" for n, p in every.items())
+        starts = " ".join(f"{n}={p.start:g}" for n, p in every.items() if p.start is not None)
+        lines += textwrap.wrap(f"Units (SI): {units}; unset parameters take the FMUs' start "
+                               f"values {starts}.", 88)
+        return "\n".join(lines)
     found = cat.with_role(role) if role else cat.names
     return ", ".join(found) or "(none)"

@@ -22,7 +22,7 @@ FIVE = {"parallel": ("ParallelMount", "QuarterCarParallel", "TwoMassQuarterCarPa
 PKG = package.DEFAULT_PACKAGE
 SOURCES = {"sine": "BaseExcitation", "multisine": "BaseMultisine", "random": "BaseRandom",
            "logChirp": "BaseLogChirp", "linearChirp": "BaseLinearChirp", "pulse": "BasePulse",
-           "road": "BaseRoad"}
+           "table": "BaseTable", "road": "BaseRoad"}
 
 
 @pytest.fixture
@@ -180,7 +180,7 @@ def test_source_signals_are_checked(library):
     edit("BasePulse", 'signal="pulse"', 'signal="hammer"')
     msg = catalogue_error(lib)
     assert msg.startswith(f"{PKG}.BasePulse: unknown signal 'hammer'")
-    assert "sine, multisine, random, logChirp, linearChirp, pulse" in msg
+    assert "sine, multisine, random, logChirp, linearChirp, pulse, table" in msg
     edit("BasePulse", 'signal="hammer"', 'signal="sine"')
     assert (f"{PKG}.BaseExcitation and {PKG}.BasePulse both declare "
             'role="baseExcitation", signal="sine"') in catalogue_error(lib)

@@ -14,8 +14,11 @@
  *     version 2|3                     FMI version of the binary
  *     library PATH                    the shared library (rest of the line)
  *     token TOKEN                     FMI 2 GUID / FMI 3 instantiationToken
+ *     resources LOCATION              optional: fmuResourceLocation (FMI 2, a file: URI) or
+ *                                     resourcePath (FMI 3); NULL without (rest of the line)
  *     tolerance HEX                   passed as defined tolerance, start time = grid[0]
  *     parameters|inputs|outputs|states|derivatives N VR...   value references
+ *     parametervalues M               FMI 3 arrays: the parameters' M values (default N)
  *     inputorder K                    CS: input derivatives of order 1..K per step (FMI 2)
  *     outputorder K                   CS: output derivatives of order 1..K (K <= 1)
  *     jacobian N K...                 grid points at which directional derivatives are printed
@@ -49,7 +52,7 @@
 #include "fmi3FunctionTypes.h"
 
 #define MAXV 512     /* variables per group (BaseRandom: 390 parameters) */
-#define MAXP 4096    /* parameters and calculated parameters (BaseRoad: 1886) */
+#define MAXP 4096    /* parameters with the calculated ones, and their values (BaseRoad: 919) */
 #define MAXJAC 16    /* Jacobian points */
 #define MAXREPLAY 64 /* replayed steps */
 
@@ -80,8 +83,8 @@ typedef struct {
 } Fmu;
 
 typedef struct {
-    char name[256], library[2048], token[256];
-    int version, np, nu, ny, nx, nxd, inorder, outorder, njac, jac[MAXJAC], snap, replay, n, rows;
+    char name[256], library[2048], token[256], resources[2048];
+    int version, np, npv, nu, ny, nx, nxd, inorder, outorder, njac, jac[MAXJAC], snap, replay, n, rows;
     unsigned pvr[MAXP], uvr[MAXV], yvr[MAXV], xvr[MAXV], dxvr[MAXV];
     double tol, *grid;   /* (n + 1) rows of 1 + 3 nu: t, u, du, ddu */
 } Job;
@@ -178,19 +181,21 @@ static void unload(Fmu *f) {
 
 /* ---- one call per FMI operation, for both versions --------------------------------------- */
 static int instantiate(Fmu *f, const Job *j, int cs) {
-    /* The callbacks must outlive the instance; the runtime needs no resources (NULL). */
+    /* The callbacks must outlive the instance; resources only for FMUs that read them
+       (the table source), NULL otherwise. */
     static const fmi2CallbackFunctions cb = {logger2, calloc, free, NULL, NULL};
+    const char *res = j->resources[0] ? j->resources : NULL;
     g_fn = f->version == 2 ? "fmi2Instantiate" : cs ? "fmi3InstantiateCoSimulation"
                                                     : "fmi3InstantiateModelExchange";
     g_msg[0] = '\0';
     if (f->version == 2)
         f->inst = f->fmi2Instantiate(j->name, cs ? fmi2CoSimulation : fmi2ModelExchange,
-                                     j->token, NULL, &cb, fmi2False, fmi2False);
+                                     j->token, res, &cb, fmi2False, fmi2False);
     else if (cs)
-        f->inst = f->fmi3InstantiateCoSimulation(j->name, j->token, NULL, fmi3False, fmi3False,
+        f->inst = f->fmi3InstantiateCoSimulation(j->name, j->token, res, fmi3False, fmi3False,
                                                  fmi3False, fmi3False, NULL, 0, NULL, logger3, NULL);
     else
-        f->inst = f->fmi3InstantiateModelExchange(j->name, j->token, NULL, fmi3False, fmi3False,
+        f->inst = f->fmi3InstantiateModelExchange(j->name, j->token, res, fmi3False, fmi3False,
                                                   NULL, logger3);
     return f->inst ? 0 : 3;
 }
@@ -352,8 +357,11 @@ static int run_cs(Fmu *f, const Job *j) {
     memcpy(kn + j->nu, j->xvr, j->nx * sizeof(unsigned));
     CK(instantiate(f, j, 1));
     CK(initialize(f, j, 1));
-    CK(get(f, j->pvr, j->np, p));
-    put_values("cs", 0, "p", p, j->np);
+    if (j->npv && f->version == 3)   /* array variables: nValues = their elements */
+        CK(FMI(fmi3GetFloat64, f->inst, j->pvr, (size_t)j->np, p, (size_t)j->npv));
+    else
+        CK(get(f, j->pvr, j->np, p));
+    put_values("cs", 0, "p", p, j->npv ? j->npv : j->np);
     CK(get(f, j->yvr, j->ny, y));
     put_values("cs", 0, "y", y, j->ny);
     for (k = 0; k < j->n; k++) {
@@ -456,7 +464,7 @@ static int parse(Job *j, char *line) {
     static const char *groups[] = {"parameters", "inputs", "outputs", "states", "derivatives"};
     unsigned *vrs[] = {j->pvr, j->uvr, j->yvr, j->xvr, j->dxvr};
     int *counts[] = {&j->np, &j->nu, &j->ny, &j->nx, &j->nxd};
-    static char *tok[1 + MAXP];   /* MAXP > 3 MAXV: a jacobian/input row fits too */
+    static char *tok[1 + MAXP];   /* MAXP > 3 MAXV: an input or jacobian row fits too */
     char *key = strtok(line, " \t\r\n"), *rest;
     int g, i, n = 0;
     if (!key || key[0] == '#') return 0;
@@ -470,6 +478,8 @@ static int parse(Job *j, char *line) {
     }
     if (!strcmp(key, "library")) return snprintf(j->library, sizeof j->library, "%s", rest) < 0;
     if (!strcmp(key, "token")) return snprintf(j->token, sizeof j->token, "%s", rest) < 0;
+    if (!strcmp(key, "resources"))
+        return snprintf(j->resources, sizeof j->resources, "%s", rest) < 0;
     for (tok[0] = strtok(rest, " \t"); tok[n] && ++n < 1 + MAXP;) tok[n] = strtok(NULL, " \t");
     if (n == 0) return -1;
     for (g = 0; g < 5; g++) {
@@ -482,6 +492,10 @@ static int parse(Job *j, char *line) {
     }
     if (!strcmp(key, "version")) j->version = atoi(tok[0]);
     else if (!strcmp(key, "tolerance")) j->tol = hexval(tok[0]);
+    else if (!strcmp(key, "parametervalues")) {
+        j->npv = atoi(tok[0]);
+        return j->npv < 0 || j->npv > MAXP ? -1 : 0;
+    }
     else if (!strcmp(key, "inputorder")) j->inorder = atoi(tok[0]);
     else if (!strcmp(key, "outputorder")) j->outorder = atoi(tok[0]);
     else if (!strcmp(key, "snapshot") && n == 2) {

@@ -25,6 +25,7 @@ import math
 import os
 import struct
 import time
+import urllib.parse
 import xml.etree.ElementTree as ET
 import zipfile
 from pathlib import Path
@@ -78,6 +79,7 @@ class Spec:
     pairs: dict[str, str]      # position input -> its velocity input
     input_order: int           # FMI 2 input derivatives set per step (0..2)
     output_order: int          # output derivatives read per step (0..1)
+    parameter_values: int | None = None   # FMI 3 array parameters: their elements in all
 
 
 def read_spec(version: str, fmu: Path) -> Spec:
@@ -106,6 +108,8 @@ def read_spec(version: str, fmu: Path) -> Spec:
         state_vars = [by_vr[int(d.get("derivative"))] for d in der_vars]
         token = root.get("instantiationToken")
     vs = [attrs(v) for v in svs]
+    sizes = [math.prod(int(d.get("start")) for d in v.findall("Dimension")) for v in svs
+             if v.get("causality") in ("parameter", "calculatedParameter")]
     experiment = root.find("DefaultExperiment")
     return Spec(
         key=f"{version}/{fmu.stem}", fmu=fmu, version=int(version[-1]),
@@ -120,7 +124,8 @@ def read_spec(version: str, fmu: Path) -> Spec:
         states=[(v.get("name"), int(v.get("valueReference"))) for v in state_vars],
         derivatives=[int(v.get("valueReference")) for v in der_vars],
         pairs=pairs, input_order=order,
-        output_order=min(1, int(cs.get("maxOutputDerivativeOrder", "0"))))
+        output_order=min(1, int(cs.get("maxOutputDerivativeOrder", "0"))),
+        parameter_values=sum(sizes) if sum(sizes) != len(sizes) else None)
 
 
 def input_grid(spec: Spec, steps: int = STEPS, h: float = H) -> list[list[float]]:
@@ -145,14 +150,27 @@ def input_grid(spec: Spec, steps: int = STEPS, h: float = H) -> list[list[float]
             for k in range(steps + 1)]
 
 
-def job_text(spec: Spec, library: str, grid: list[list[float]] | None = None) -> str:
+def resource_location(spec: Spec, folder: str) -> str:
+    """What an importer passes for the FMU's resources/ folder as the platform sees it
+    (Platform.path): FMI 2 a percent-encoded file: URI, FMI 3 the path with a separator."""
+    if spec.version == 3:
+        return folder + ("\\" if folder.startswith("Z:") else "/")
+    return "file:///" + urllib.parse.quote(folder.replace("\\", "/").lstrip("/"), safe="/:")
+
+
+def job_text(spec: Spec, library: str, grid: list[list[float]] | None = None,
+             resources: str | None = None) -> str:
     grid = grid or input_grid(spec)
     lines = [f"fmu {spec.key}", f"version {spec.version}", f"library {library}",
              f"token {spec.token}", f"tolerance {bits(spec.tolerance)}"]
+    if resources:   # the table source reads resources/table.csv
+        lines.append(f"resources {resource_location(spec, resources)}")
     for key, vrs in (("parameters", spec.parameters), ("inputs", [i[1] for i in spec.inputs]),
                      ("outputs", [o[1] for o in spec.outputs]),
                      ("states", [s[1] for s in spec.states]), ("derivatives", spec.derivatives)):
         lines.append(" ".join([key, str(len(vrs)), *map(str, vrs)]))
+        if key == "parameters" and spec.parameter_values is not None:
+            lines.append(f"parametervalues {spec.parameter_values}")
     lines += [f"inputorder {spec.input_order}", f"outputorder {spec.output_order}",
               " ".join(["jacobian", str(len(JACOBIAN_AT)), *map(str, JACOBIAN_AT)]),
               f"snapshot {SNAPSHOT_AT} {REPLAY}", f"grid {len(grid) - 1}"]
@@ -214,7 +232,9 @@ def run_platform(platform, jobs: list[tuple[Spec, Path, str]], workdir: Path, na
     for spec, folder, bdir in jobs:
         lib = binary(spec, folder, bdir)
         if lib.is_file():
-            text.append(job_text(spec, platform.path(lib)))
+            res = folder / "resources"
+            text.append(job_text(spec, platform.path(lib),
+                                 resources=platform.path(res) if res.is_dir() else None))
         else:
             missing[spec.key] = f"binaries/{bdir}/{lib.name}"
     jobfile = workdir / f"jobs-{name}.txt"
@@ -407,7 +427,8 @@ def fmpy_cs_text(spec: Spec, folder: Path) -> str:
             return y, fmu.getRealOutputDerivatives(yvr, [1] * len(yvr))
         return y, fmu.getOutputDerivatives(yvr, [1] * len(yvr))
 
-    put(0, "p", get(spec.parameters))
+    put(0, "p", get(spec.parameters) if spec.parameter_values is None
+        else fmu.getFloat64(spec.parameters, spec.parameter_values))
     put(0, "y", get(yvr))
     state, record = None, []
     for k in range(len(grid) - 1):
@@ -440,7 +461,8 @@ def fmpy_cs_text(spec: Spec, folder: Path) -> str:
 
 
 @pytest.mark.parametrize("key", ["fmi2/SeriesMount", "fmi2/QuarterCarTypeII",
-                                 "fmi3/SeriesMount", "fmi3/QuarterCarTypeII"])
+                                 "fmi3/SeriesMount", "fmi3/QuarterCarTypeII",
+                                 "fmi3/BaseRandom"])   # FMI 3 array parameters
 def test_driver_calls_match_fmpy(key, specs, extracted, host_run):
     """The host driver's Co-Simulation numbers equal an independent fmpy run of the same
     binary with the same calls: the driver drives the FMUs correctly."""

@@ -38,7 +38,8 @@ from ..parameters import any_mount, check as check_parameters
 
 __all__ = ["AssemblyError", "Component", "Connection", "ExternalInput", "Assembly",
            "FMUInfo", "fmu_info", "quarter_car", "default_fmu_dir", "base_source",
-           "SOURCE_LINES", "ROAD_LINES", "SOURCE_ENVELOPE"]
+           "source_lines", "road_lines", "LINE_ARRAYS", "SOURCE_ENVELOPE", "base_table",
+           "table_fmu", "source_key"]
 
 
 class AssemblyError(ValueError):
@@ -273,7 +274,7 @@ class Assembly:
             loaded = _open_with_retry(Path(c.fmu), f"component {c.name!r}")
             self._fmus[c.name] = loaded
             for p, value in dict(c.parameters).items():
-                if p not in loaded.vr:
+                if not loaded.has(p):
                     params = ", ".join(loaded.names("parameter"))
                     raise AssemblyError(f"{c.name}.{p}: {Path(c.fmu).name} has no parameter "
                                         f"{p!r}; its parameters are {params}")
@@ -281,9 +282,11 @@ class Assembly:
                 if caus not in ("parameter", "input"):
                     raise AssemblyError(f"{c.name}.{p} is a {caus} variable, not a parameter")
                 try:
-                    float(value)
+                    loaded.refs(p, value)  # a number, or all values of an array parameter
                 except (TypeError, ValueError):
                     raise AssemblyError(f"{c.name}.{p} = {value!r} is not a number") from None
+                except FMUError as exc:
+                    raise AssemblyError(f"{c.name}.{p}: {exc}") from None
 
         driven: dict[str, str] = {}
 
@@ -410,15 +413,83 @@ class Assembly:
 
 # --------------------------------------------------------------------- quarter car
 
-#: Lines each line-spectrum source FMU takes (its fixed set of scalar parameters).
-SOURCE_LINES = {"multisine": 32, "random": 128}
-#: Lines the road source FMU (BaseRoad, its line slots) makes at most.
-ROAD_LINES = 300
+#: The parameter arrays of a line-spectrum source FMU (Modelica `f[n]`, `A[n]`, `phi[n]`:
+#: one FMI 3 array variable each, FMI 2 scalars f[1] ... f[n]); n, the fixed maximum of
+#: lines, is read from each FMU's modelDescription (`source_lines`).
+LINE_ARRAYS = ("f", "A", "phi")
+_LINES_CACHE: dict = {}
 #: ISO 8608 classes A..H as the road source's road_class 1..8
 _ROAD_CLASS = {c: float(i + 1) for i, c in enumerate("ABCDEFGH")}
 
 
-def base_source(signal) -> tuple[str, dict]:
+def _source_dir(fmu_dir) -> Path:
+    d = Path(fmu_dir) if fmu_dir is not None else default_fmu_dir()
+    if not d.is_dir() and not d.is_absolute():
+        d = Path(__file__).resolve().parents[3] / d
+    return d
+
+
+def _array_size(path: Path, name: str) -> int | None:
+    """Elements of the parameter array `name` in an FMU's modelDescription (FMI 3: the
+    array's Dimension, FMI 2: the scalars name[1] ... name[n]); cached per file version."""
+    st = path.stat()
+    key = (str(path), st.st_mtime_ns, st.st_size, name)
+    if key not in _LINES_CACHE:
+        from ..fmu import read_entry
+        root = ET.fromstring(read_entry(path))
+        mv = root.find("ModelVariables")
+        names = [v.get("name") for v in mv] if mv is not None else []
+        n = None
+        for v in (mv if mv is not None else []):
+            if v.get("name") == name and v.find("Dimension") is not None:
+                n = 1
+                for d in v.findall("Dimension"):
+                    n *= int(d.get("start"))
+        if n is None:
+            k = 0
+            while f"{name}[{k + 1}]" in names:
+                k += 1
+            n = k or None
+        _LINES_CACHE[key] = n
+    return _LINES_CACHE[key]
+
+
+def source_lines(fmu_dir=None) -> dict[str, int]:
+    """The line-spectrum sources of the catalogue in `fmu_dir` (default: fmus/) and the
+    number of lines each takes: signal -> size of its parameter arrays f, A, phi as its
+    modelDescription declares them; sources without them are not listed."""
+    d = _source_dir(fmu_dir)
+    out = {}
+    try:
+        sources = mounts.catalogue(d).sources
+    except mounts.CatalogueError as exc:
+        raise AssemblyError(str(exc)) from None
+    for kind, ident in sources.items():
+        path = d / f"{ident}.fmu"
+        if not path.is_file():
+            continue
+        sizes = {_array_size(path, a) for a in LINE_ARRAYS}
+        if len(sizes) == 1 and None not in sizes:
+            out[kind] = sizes.pop()
+    return out
+
+
+def road_lines(fmu_dir=None) -> int:
+    """The most lines the catalogue's road source in `fmu_dir` (default: fmus/) makes: the
+    size of its array `x` (the generator states, one a line) as its modelDescription
+    declares it."""
+    d = _source_dir(fmu_dir)
+    try:
+        path = d / f"{mounts.catalogue(d).source('road')}.fmu"
+    except mounts.CatalogueError as exc:
+        raise AssemblyError(str(exc)) from None
+    n = _array_size(path, "x") if path.is_file() else None
+    if n is None:
+        raise AssemblyError(f"{path.name}: no road source FMU with a state array x")
+    return n
+
+
+def base_source(signal, fmu_dir=None) -> tuple[str, dict]:
     """(signal, parameters) of the base-motion source FMU that makes `signal`, a harness
     signal of mountfmi.excitation: the catalogue's source of that signal name
     (``__MountFMI(role="baseExcitation", signal=...)``) with these parameter values makes
@@ -427,10 +498,16 @@ def base_source(signal) -> tuple[str, dict]:
     The wrappers map onto the envelope every source shares (Sources.PartialBaseMotion):
     Repeated(period) of Faded(fade_in from 0, t_off, fade_out) of Shifted(delay) of the
     signal, each optional and in that order; Tabulated and Slot stand for what they hold.
+    A Table (a record) goes to the table source with the envelope only: its data travels
+    in a copy of the FMU's resources/ (`table_fmu`; quarter_car does it).
     An ISO 8608 road goes to the road source (class, speed, band and seed: the FMU makes
-    its up to 300 lines itself, with the same phases). A multisine goes to the multisine
-    source when it fits in its 32 lines, else to the random one (128), which makes the
-    band-limited random signal of any size up to 128 lines. Anything else is an
+    its lines itself, with the same phases, up to `road_lines`).
+    A multisine goes to the multisine source when it fits in its lines (32), else to the
+    random one (128), which makes the band-limited random signal of any size up to its
+    lines; the numbers of lines are those of the source FMUs in `fmu_dir`
+    (`source_lines`), and the lines are the values of their parameter arrays ``f``, ``A``,
+    ``phi`` (each a list of all n values, unused lines 0; `fmu.LoadedFMU.refs` sets them
+    as one FMI 3 array or the FMI 2 scalars f[1] ... f[n]). Anything else is an
     AssemblyError saying what the source FMUs cannot make.
     """
     from .. import excitation as ex
@@ -455,6 +532,8 @@ def base_source(signal) -> tuple[str, dict]:
         sig = sig.signal
     if isinstance(sig, ex.Shifted):
         env["delay"], sig = float(sig.delay), sig.signal
+    if isinstance(sig, ex.Table):   # the data goes into the FMU's resources (table_fmu)
+        return "table", dict(env)
     if isinstance(sig, ex.Sine):
         return "sine", {"amplitude": float(sig.amplitude), "frequency": float(sig.frequency_hz),
                         "phase": float(sig.phase), "offset": 0.0, **env}
@@ -470,12 +549,11 @@ def base_source(signal) -> tuple[str, dict]:
                          "contact_time": float(sig.contact_time), "start": float(sig.start),
                          **env}
     if isinstance(sig, ex.ISO8608Road):
-        n = sig.frequencies_hz.size
-        if n > ROAD_LINES:
+        n, most = sig.frequencies_hz.size, road_lines(fmu_dir)
+        if n > most:
             raise AssemblyError(
-                f"ISO8608Road has {n} lines; the road source FMU (BaseRoad) makes at most "
-                f"{ROAD_LINES}: use a larger dn (at least "
-                f"{(sig.n_max - sig.n_min) / (ROAD_LINES - 1):.3g} cycles/m for "
+                f"ISO8608Road has {n} lines; the road source FMU makes at most {most}: use a "
+                f"larger dn (at least {(sig.n_max - sig.n_min) / (most - 1):.3g} cycles/m for "
                 f"{sig.n_min:g}..{sig.n_max:g}), a narrower band or "
                 "assembly='stitched-external'")
         return "road", {"road_class": _ROAD_CLASS[sig.road_class], "speed": float(sig.speed_mps),
@@ -487,22 +565,75 @@ def base_source(signal) -> tuple[str, dict]:
         amp = np.asarray(sig.amplitudes, float)
         ph = np.asarray(sig.phases, float)
         random = isinstance(sig, ex.BandLimitedRandom)
-        kind = next((k for k, n in SOURCE_LINES.items() if f.size <= n
+        lines = source_lines(fmu_dir)
+        kind = next((k for k, n in lines.items() if f.size <= n
                      and not (random and k == "multisine")), None)
         if kind is None:
+            most = max(lines.items(), key=lambda kv: kv[1], default=None)
             raise AssemblyError(
                 f"{type(sig).__name__} has {f.size} lines; the base-motion source FMUs take "
-                f"at most {max(SOURCE_LINES.values())} (BaseRandom): use fewer lines (the "
-                "random method: a smaller decade_bands) or assembly='stitched-external'")
+                + (f"at most {most[1]} ({mounts.catalogue(_source_dir(fmu_dir)).sources[most[0]]})"
+                   if most else "none (no source FMU with line arrays f, A, phi)")
+                + ": use fewer lines (the random method: a smaller decade_bands) or "
+                "assembly='stitched-external'")
+        n = lines[kind]
         p = {}
-        for k in range(SOURCE_LINES[kind]):
-            on = k < f.size
-            p[f"f{k + 1}"] = float(f[k]) if on else 0.0
-            p[f"A{k + 1}"] = float(amp[k]) if on else 0.0
-            p[f"phi{k + 1}"] = float(ph[k]) if on else 0.0
+        for name, values in zip(LINE_ARRAYS, (f, amp, ph)):
+            p[name] = [float(x) for x in values] + [0.0] * (n - f.size)
         return kind, {**p, **env}
     raise AssemblyError(f"no base-motion source FMU makes {what} "
                         f"({type(sig).__name__} inside); use assembly='stitched-external'")
+
+
+def base_table(signal):
+    """The excitation.Table that `signal` plays (through the wrappers base_source
+    follows), or None."""
+    from .. import excitation as ex
+    sig = signal
+    for _ in range(16):
+        if isinstance(sig, ex.Table):
+            return sig
+        if isinstance(sig, ex.Slot):
+            sig = sig.target
+        elif isinstance(sig, (ex.Tabulated, ex.Repeated, ex.Faded, ex.Shifted)):
+            sig = sig.signal
+        else:
+            return None
+    return None
+
+
+def source_key(signal, fmu_dir=None):
+    """What decides which source FMU file plays `signal`: its kind, and for a table the
+    record (a master built for one table cannot play another by parameters)."""
+    kind, _ = base_source(signal, fmu_dir)
+    return (kind, base_table(signal).digest) if kind == "table" else kind
+
+
+def table_fmu(fmu, table) -> Path:
+    """A copy of the table source FMU `fmu` whose resources/table.csv is `table`
+    (excitation.Table), made once per record in this user's private temporary folder:
+    the FMU reads its table from resources/ at instantiation."""
+    import hashlib
+    import zipfile
+    from ..cache import private_tmp, write_private
+    fmu = Path(fmu)
+    data, text = fmu.read_bytes(), table.csv_text().encode()
+    key = hashlib.sha256(data + b"\0" + text).hexdigest()[:20]
+    folder = private_tmp() / "tables" / key
+    out = folder / fmu.name
+    if out.is_file():
+        return out
+    folder.mkdir(parents=True, exist_ok=True, mode=0o700)
+    import io
+    buf = io.BytesIO()
+    with zipfile.ZipFile(fmu) as src, zipfile.ZipFile(buf, "w", zipfile.ZIP_DEFLATED) as dst:
+        if "resources/table.csv" not in src.namelist():
+            raise AssemblyError(f"{fmu.name} has no resources/table.csv: not a table source FMU")
+        for info in src.infolist():
+            body = text if info.filename == "resources/table.csv" else src.read(info)
+            dst.writestr(info, body)
+    write_private(out, buf.getvalue())
+    return out
 
 
 #: the envelope parameters every source FMU has, at their neutral values (set on every
@@ -570,12 +701,15 @@ def quarter_car(mount: str, assembly: str = "stitched", params: Mapping[str, flo
         if base is None:
             base_c = Component("base", fmus["baseExcitation"], {})
         else:
-            kind, base_p = base_source(base)
+            kind, base_p = base_source(base, d)
             try:
                 ident = m.catalogue.source(kind)
             except mounts.CatalogueError as exc:
                 raise AssemblyError(str(exc)) from None
-            base_c = Component("base", d / f"{ident}.fmu", {**SOURCE_ENVELOPE, **base_p})
+            path = d / f"{ident}.fmu"
+            if kind == "table":   # the record travels in the FMU's resources/
+                path = table_fmu(path, base_table(base))
+            base_c = Component("base", path, {**SOURCE_ENVELOPE, **base_p})
         return Assembly([base_c, mount_c, body_c],
                         [Connection("base.s", "mount.s_a"), Connection("base.v", "mount.v_a")]
                         + body_links)

@@ -183,8 +183,15 @@ def write_ssp(assembly: Assembly, path: str | os.PathLike, *, parameters: str = 
                 sig = etree.SubElement(ann, f"{{{MF_NS}}}Signal", nsmap={"mf": MF_NS})
                 sig.text = text
 
-    all_params = [(f"{c.name}.{k}", v) for c in assembly.components
-                  for k, v in dict(c.parameters).items()]
+    # an array parameter (the sources' lines f, A, phi) as its elements f[1] ... f[n]:
+    # SSP 1.0 has scalars only, and these are the FMI 2 FMUs' names
+    all_params = []
+    for c in assembly.components:
+        for k, v in dict(c.parameters).items():
+            if np.ndim(v) == 0:
+                all_params.append((f"{c.name}.{k}", v))
+            else:
+                all_params += [(f"{c.name}.{k}[{i + 1}]", x) for i, x in enumerate(v)]
     ssv_bytes = None
     if all_params:
         pbs = etree.SubElement(system, _q("ssd", "ParameterBindings"))
@@ -289,18 +296,7 @@ class _SSPArchive:
             raise SSPError(f"{self.fname}: cannot read it: {exc.strerror or exc}") from None
         try:
             with self._refusals():
-                fmu._precheck_central_directory(self.fp, self.fname, self.limits)
-                self.fp.seek(0)
-                try:
-                    self.z = zipfile.ZipFile(self.fp)
-                except zipfile.BadZipFile as exc:
-                    if not zipfile.is_zipfile(self.path):
-                        raise SSPError(f"{self.fname} is not an SSP file (not a zip "
-                                       "archive, or a truncated one)") from None
-                    raise SSPError(f"{self.fname} is a damaged zip archive: {exc}") from None
-                except Exception as exc:  # noqa: BLE001 - zipfile raises many kinds on damage
-                    raise SSPError(f"{self.fname} is a damaged zip archive: "
-                                   f"{type(exc).__name__}: {exc}") from None
+                self.z = fmu.open_zip(self.fp, self.path, self.limits)
                 self.entries = self._checked_entries()
             self.budget = fmu._Budget(self.limits.max_bytes)
         except BaseException:

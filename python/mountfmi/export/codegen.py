@@ -17,6 +17,7 @@ import xml.etree.ElementTree as ET
 import casadi as ca
 import numpy as np
 
+from .frontend import ModelicaError
 from .structure import ExplicitModel
 
 __all__ = ["GeneratedModel", "generate", "generate3", "build_description", "VariableEntry"]
@@ -92,8 +93,16 @@ def _functions(m: ExplicitModel):
     f_start = ca.Function("mf_cas_start", [p], [x0])
     # the explicit time dependence of the outputs (sources: s, v, a formulas of time), for
     # exact output derivatives; structurally zero for models without `time` in y
-    f_dydt = ca.Function("mf_cas_dydt", [p, t, x, u], [ca.densify(ca.jacobian(y, t))])
-    return [f_eval, f_jac, f_check, f_start, f_dydt], jac_sx.sparsity()
+    dydt = ca.jacobian(y, t)
+    f_dydt = ca.Function("mf_cas_dydt", [p, t, x, u], [ca.densify(dydt)])
+    funcs = [f_eval, f_jac, f_check, f_start, f_dydt]
+    if dydt.nnz():
+        # outputs with explicit time (sources): eval and dydt in one pass, common
+        # subexpressions shared (the sin/cos of every line once instead of three times),
+        # for the runtime's values cache: the output derivatives then cost nothing more
+        funcs.append(ca.Function("mf_cas_evald", [p, t, x, u], [xdot, y, w, ca.densify(dydt)],
+                                 {"cse": True}))
+    return funcs, jac_sx.sparsity()
 
 
 def _wrapper(f: ca.Function, c_name: str, args: str, call_args: list[str], outs: list[str]) -> str:
@@ -110,6 +119,30 @@ def _wrapper(f: ca.Function, c_name: str, args: str, call_args: list[str], outs:
     return "\n".join(lines)
 
 
+def _hidden_inputs(m: ExplicitModel) -> list[str]:
+    return list(m.table["inputs"]) if getattr(m, "table", None) else []
+
+
+def _table_function(m: ExplicitModel) -> ca.Function | None:
+    """mf_cas_targ(p, t) = [tau; dtau/dt]: where the runtime evaluates the table's
+    spline (the local named by __MountFMI(table(argument=...)), a function of p and t
+    only, so it never depends on the values it selects)."""
+    if not getattr(m, "table", None):
+        return None
+    name = m.table["argument"]
+    expr = next((e for v, e in m.locals if v.name == name), None)
+    if expr is None:
+        raise ValueError(f"{m.name}: the table argument {name} was eliminated (no local)")
+    free = {s.name() for s in ca.symvar(expr)} - {s.name() for s in ca.symvar(m.p)} - {m.t.name()}
+    if free:
+        raise ValueError(f"{m.name}: the table argument {name} depends on {sorted(free)}; "
+                         "it may depend on parameters and time only")
+    nu, hidden = len(m.inputs), _hidden_inputs(m)
+    if [v.name for v in m.inputs[nu - 3:]] != hidden:
+        raise ValueError(f"{m.name}: the table's inputs must be the last three inputs")
+    return ca.Function("mf_cas_targ", [m.p, m.t], [ca.vertcat(expr, ca.jacobian(expr, m.t))])
+
+
 def variable_table(m: ExplicitModel) -> list[VariableEntry]:
     """Value references in one table: parameters, calculated parameters, inputs,
     outputs, states, derivatives, locals."""
@@ -123,7 +156,10 @@ def variable_table(m: ExplicitModel) -> list[VariableEntry]:
     for v, _ in calc:
         rows.append(VariableEntry(v.name, "calculatedParameter", local_index[id(v)],
                                   v.description, v.unit))
+    hidden = _hidden_inputs(m)
     for i, v in enumerate(m.inputs):
+        if v.name in hidden:
+            continue  # filled by the runtime from the table, not a variable of the FMU
         start = float(v.start) if isinstance(v.start, float) else 0.0
         rows.append(VariableEntry(v.name, "input", i, v.description, v.unit, start, v.min, v.max))
     for i, (v, _) in enumerate(m.outputs):
@@ -143,6 +179,35 @@ def variable_table(m: ExplicitModel) -> list[VariableEntry]:
     for v, _ in plain:
         rows.append(VariableEntry(v.name, "local", local_index[id(v)], v.description, v.unit))
     return rows
+
+
+def array_sizes(m: ExplicitModel, rows: list[VariableEntry]) -> list[int] | None:
+    """FMI 3 array variables: per row (vr), the number of elements of the array variable
+    that starts there (1 a scalar, 0 a further element of an array, which has no value
+    reference of its own in FMI 3); None for a model without arrays.  An array's
+    elements must be consecutive rows of one kind with the same unit and bounds."""
+    if not m.arrays:
+        return None
+    where = {r.name: vr for vr, r in enumerate(rows)}
+    sizes = [1] * len(rows)
+    for name, elements in m.arrays.items():
+        vrs = [where.get(e) for e in elements]
+        if any(v is None for v in vrs):
+            continue  # not in the variable table (e.g. derivatives that stay states)
+        first = rows[vrs[0]]
+        if (vrs != list(range(vrs[0], vrs[0] + len(vrs)))
+                or any((rows[v].kind, rows[v].unit, rows[v].min, rows[v].max)
+                       != (first.kind, first.unit, first.min, first.max) for v in vrs)):
+            raise ModelicaError(f"{m.name}: the elements of the array {name} are not "
+                                "consecutive variables of one kind, unit and bounds; the FMI 3 "
+                                "export needs them so (one array variable)")
+        if first.kind not in ("parameter", "local", "calculatedParameter"):
+            raise ModelicaError(f"{m.name}: the array {name} is {first.kind}; the FMI 3 export "
+                                "supports arrays of parameters and local variables only")
+        sizes[vrs[0]] = len(vrs)
+        for v in vrs[1:]:
+            sizes[v] = 0
+    return sizes
 
 
 # C's elementary functions -> the runtime's deterministic ones (runtime/mf_math.c): libm's
@@ -173,22 +238,60 @@ def deterministic_math(code: str) -> tuple[str, list[str]]:
     return _CALL.sub(lambda mo: DETERMINISTIC_MATH.get(mo.group(1), mo.group(1)) + "(", code), left
 
 
+_TRIG = re.compile(r"^\s*(a\d+)=mf_(sin|cos)\((a\d+)\);$")
+_TOKEN = re.compile(r"\ba\d+\b")
+
+
+def pair_sincos(code: str) -> str:
+    """CasADi's C with each `A=mf_sin(X); ... B=mf_cos(X);` pair (either order) of one
+    function body made one `mf_sincos(X,&A,&B);` at the first line: one argument
+    reduction instead of two, the same bits (mf_math.c). Only where that is exactly
+    equivalent: straight-line statements between, X not assigned there, B not named."""
+    lines = code.split("\n")
+    gone: set[int] = set()
+    for i, line in enumerate(lines):
+        mo = _TRIG.match(line)
+        if not mo or i in gone:
+            continue
+        a, kind, arg = mo.groups()
+        seen: set[str] = set()
+        for j in range(i + 1, len(lines)):
+            text = lines[j]
+            other = _TRIG.match(text)
+            if (other and j not in gone and other.group(2) != kind and other.group(3) == arg
+                    and other.group(1) not in seen and other.group(1) not in (a, arg)):
+                b = other.group(1)
+                sn, cs = (a, b) if kind == "sin" else (b, a)
+                lines[i] = f"{line[:len(line) - len(line.lstrip())]}mf_sincos({arg},&{sn},&{cs});"
+                gone.add(j)
+                break
+            body = text.strip()
+            if not text.startswith("  ") or body.startswith(("return", "}", "{")):
+                break  # the end of the function body
+            if body.split("=", 1)[0] == arg:
+                break  # X changes
+            seen.update(_TOKEN.findall(text))
+    return "\n".join(line for k, line in enumerate(lines) if k not in gone)
+
+
 def _model_c(m: ExplicitModel, identifier: str, rows: list[VariableEntry], guid: str,
              time_row: bool = False) -> str:
     """model.c; with time_row (FMI 3) the variable table ends with the independent
     variable `time` (MF_TIME, vr = len(rows)), which FMI 2 leaves implicit."""
     funcs, _ = _functions(m)
+    f_targ = _table_function(m)
     cg = ca.CodeGenerator("mf_casadi", {"with_header": False, "casadi_real": "double",
                                         "casadi_int": "long long int", "main": False,
                                         "verbose": False, "mex": False})
-    for f in funcs:
+    for f in funcs + ([f_targ] if f_targ else []):
         cg.add(f)
     cas = cg.dump()
     # CasADi declares its functions extern; keep them private to this shared library.
-    for f in funcs:
+    for f in funcs + ([f_targ] if f_targ else []):
         cas = cas.replace(f"CASADI_SYMBOL_EXPORT int {f.name()}(", f"static int {f.name()}(")
-    cas, _ = deterministic_math(cas)
-    f_eval, f_jac, f_check, f_start, f_dydt = funcs
+    cas = pair_sincos(deterministic_math(cas)[0])
+    f_eval, f_jac, f_check, f_start, f_dydt = funcs[:5]
+    f_evald = funcs[5] if len(funcs) > 5 else None
     exp = m.experiment
     out = [
         f"/* Generated by MountFMI from Modelica class {m.name}. Do not edit. */",
@@ -219,6 +322,12 @@ def _model_c(m: ExplicitModel, identifier: str, rows: list[VariableEntry], guid:
         _wrapper(f_dydt, "mf_dydt",
                  "const double *p, double t, const double *x, const double *u, double *dy",
                  ["p", "&t", "x", "u"], ["dy"]),
+        _wrapper(f_evald, "mf_evald",
+                 "const double *p, double t, const double *x, const double *u, "
+                 "double *xdot, double *y, double *w, double *dy",
+                 ["p", "&t", "x", "u"], ["xdot", "y", "w", "dy"]) if f_evald else "",
+        *([_wrapper(f_targ, "mf_targ", "const double *p, double t, double *tau", ["p", "&t"],
+                    ["tau"])] if f_targ else []),
         "",
         "static const mf_variable mf_vars[] = {",
     ]
@@ -232,6 +341,13 @@ def _model_c(m: ExplicitModel, identifier: str, rows: list[VariableEntry], guid:
         out.append('    {"", MF_TIME, 0, 0, 0, 0, 0},')
     out.append("};")
     out.append("")
+    sizes = array_sizes(m, rows) if time_row else None
+    if sizes is not None:  # FMI 3 array variables (runtime/fmi3.c)
+        out.append("static const int mf_array_size[] = {")
+        out += [f"    {', '.join(map(str, sizes[i:i + 16]))}," for i in range(0, len(sizes), 16)]
+        out.append("    1,  /* time */")
+        out.append("};")
+        out.append("")
     msgs = [msg for _, msg in m.checks]
     out.append("static const char *const mf_check_messages[] = {")
     out += [f"    {_c_string(s)}," for s in msgs] or ['    "",']
@@ -248,6 +364,12 @@ def _model_c(m: ExplicitModel, identifier: str, rows: list[VariableEntry], guid:
         f"    {_fmt(exp.get('StartTime', 0.0))}, {_fmt(exp.get('StopTime', 1.0))}, "
         f"{_fmt(exp.get('Tolerance', 1e-8))}, {_fmt(exp.get('Interval', 1e-3))},",
         "    mf_dydt,",
+        f"    {'mf_evald' if f_evald else 'NULL'},",
+    ]
+    out.append("    mf_array_size," if sizes is not None else "    NULL,  /* no array variables */")
+    out += [
+        (f"    {_c_string(m.table['file'])}, {len(m.inputs) - 3}, mf_targ,  /* table: mf_table.c */"
+         if f_targ else "    NULL, 0, NULL,  /* no table */"),
         "};",
         "",
     ]
@@ -260,7 +382,8 @@ def _dependencies(m: ExplicitModel, rows: list[VariableEntry], sparsity: ca.Spar
     dense = np.array(ca.DM(sparsity, 1)) != 0
     state_idx = {r.index: i + 1 for i, r in enumerate(rows) if r.kind == "state"}
     input_idx = {r.index: i + 1 for i, r in enumerate(rows) if r.kind == "input"}
-    cols = [state_idx[j] for j in range(nx)] + [input_idx[j] for j in range(nu)]
+    # a table's inputs are no variables (None): the runtime fills them from time
+    cols = [state_idx[j] for j in range(nx)] + [input_idx.get(j) for j in range(nu)]
     deps = {}
     for i, r in enumerate(rows):
         if r.kind == "derivative":
@@ -269,7 +392,8 @@ def _dependencies(m: ExplicitModel, rows: list[VariableEntry], sparsity: ca.Spar
             row = nx + r.index
         else:
             continue
-        deps[i + 1] = sorted(cols[c] for c in range(nx + nu) if dense[row, c])
+        deps[i + 1] = sorted(cols[c] for c in range(nx + nu) if dense[row, c]
+                             and cols[c] is not None)
     return deps
 
 
@@ -431,7 +555,9 @@ def _model_description3(m: ExplicitModel, identifier: str, rows, sparsity, token
                         generation_tool: str, described: dict | None = None) -> str:
     """FMI 3.0 modelDescription.xml: the same variables and value references as FMI 2
     (vr = position in the variable table) plus the independent variable `time` at
-    vr = len(rows); ModelStructure refers to value references."""
+    vr = len(rows); ModelStructure refers to value references.  A Modelica array (FMI 2:
+    scalars f[1] ... f[n] at consecutive vrs) is one array variable `f` with a
+    <Dimension> at the vr of its first element (`array_sizes`)."""
     time_vr = len(rows)
     root = ET.Element("fmiModelDescription", {
         "fmiVersion": "3.0", "modelName": m.name, "instantiationToken": token,
@@ -452,8 +578,12 @@ def _model_description3(m: ExplicitModel, identifier: str, rows, sparsity, token
     ET.SubElement(mv, "Float64", {"name": "time", "valueReference": str(time_vr),
                                   "description": "Simulation time", "causality": "independent",
                                   "variability": "continuous", "unit": "s"})
+    sizes = array_sizes(m, rows) or [1] * len(rows)
     for vr, r in enumerate(rows):
-        a = {"name": r.name, "valueReference": str(vr)}
+        if sizes[vr] == 0:
+            continue  # an element of the array variable declared at its first element
+        name = r.name[:r.name.index("[")] if sizes[vr] > 1 else r.name
+        a = {"name": name, "valueReference": str(vr)}
         if r.description:
             a["description"] = r.description
         start = None
@@ -479,10 +609,13 @@ def _model_description3(m: ExplicitModel, identifier: str, rows, sparsity, token
         if r.max != math.inf:
             a["max"] = _xml_num(r.max)
         if start is not None:
-            a["start"] = _xml_num(start)
+            a["start"] = (_xml_num(start) if sizes[vr] == 1 else  # arrays: every element
+                          " ".join(_xml_num(rows[vr + k].start) for k in range(sizes[vr])))
         if r.kind == "derivative":
             a["derivative"] = str(r.derivative_of)  # FMI 3: the state's value reference
-        ET.SubElement(mv, "Float64", a)
+        el = ET.SubElement(mv, "Float64", a)
+        if sizes[vr] > 1:
+            ET.SubElement(el, "Dimension", {"start": str(sizes[vr])})
     ms = ET.SubElement(root, "ModelStructure")
     deps = {i - 1: [d - 1 for d in ds] for i, ds in _dependencies(m, rows, sparsity).items()}
 
@@ -500,8 +633,8 @@ def _model_description3(m: ExplicitModel, identifier: str, rows, sparsity, token
         if r.kind == "derivative":
             unknown("ContinuousStateDerivative", vr)
     for vr, r in enumerate(rows):
-        if (r.kind in ("output", "derivative", "calculatedParameter")
-                or (r.kind == "state" and r.start is None)):
+        if sizes[vr] and (r.kind in ("output", "derivative", "calculatedParameter")
+                          or (r.kind == "state" and r.start is None)):
             unknown("InitialUnknown", vr, with_deps=False)
     # Which input is the derivative of which (FMI 3 cannot say it either); no input
     # derivatives in FMI 3 Co-Simulation, hence maxInputDerivativeOrder = 0.

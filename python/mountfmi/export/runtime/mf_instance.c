@@ -13,7 +13,8 @@ static int model_invalid(const mf_instance *tmp, const char *fn, const mf_model 
     int i;
     if (m->nx < 0 || m->nu < 0 || m->ny < 0 || m->np < 0 || m->nw < 0 || m->nvars < 0 ||
         (m->nvars > 0 && !m->vars) || !m->eval || !m->start || m->ncheck < 0 ||
-        (m->ncheck > 0 && !m->check) || !m->guid) {
+        (m->ncheck > 0 && !m->check) || !m->guid ||
+        (m->table_file && (!m->table_arg || m->table_u < 0 || m->table_u + 3 > m->nu))) {
         mf_log(tmp, MF_ERROR, MF_LOG_ERROR, "%s: MF_MODEL is inconsistent (sizes or functions)", fn);
         return 1;
     }
@@ -112,7 +113,7 @@ mf_instance *mf_instance_new(const char *fn, const char *instance_name, mf_inter
         return NULL;
     }
     nname = strlen(instance_name) + 1;
-    ndata = MF_DATA_LEN(m) + (size_t)m->nx + (size_t)m->ny + (size_t)m->nw + jac_len(m) + work_len(m);
+    ndata = MF_DATA_LEN(m) + (size_t)m->nx + 2 * (size_t)m->ny + (size_t)m->nw + jac_len(m) + work_len(m);
     inst->name = (char *)alloc(nname, 1);
     inst->data = (double *)alloc(ndata > 0 ? ndata : 1, sizeof(double));
     if (!inst->name || !inst->data) {
@@ -125,6 +126,8 @@ mf_instance *mf_instance_new(const char *fn, const char *instance_name, mf_inter
     memcpy(inst->name, instance_name, nname);
     inst->magic = MF_INSTANCE_MAGIC;
     inst->snapshots = NULL;
+    inst->table = NULL;
+    inst->ntable = 0;
     inst->model = m;
     inst->interface_type = type;
     inst->emit = emit;
@@ -144,7 +147,8 @@ mf_instance *mf_instance_new(const char *fn, const char *instance_name, mf_inter
     inst->xdot = inst->xs_set + m->nx;
     inst->y = inst->xdot + m->nx;
     inst->w = inst->y + m->ny;
-    inst->J = inst->w + m->nw;
+    inst->dy = inst->w + m->nw;
+    inst->J = inst->dy + m->ny;
     inst->work = inst->J + jac_len(m);
     inst->work_len = work_len(m);
 
@@ -179,6 +183,7 @@ void mf_instance_free(mf_instance *inst) {
     mf_snapshot_free_all(inst);   /* the standard: FreeInstance frees everything */
     inst->magic = 0;   /* best effort against a stale pointer; no substitute for the
                           importer not using an instance after FreeInstance */
+    if (inst->table) dealloc(inst->table);
     dealloc(inst->data);
     dealloc(inst->name);
     dealloc(inst);
