@@ -185,7 +185,8 @@ def test_bad_crc(tmp_path):
 def test_entry_count_limit_is_checked_before_zipfile_parses(tmp_path, monkeypatch,
                                                            no_extraction):
     monkeypatch.setenv("MOUNTFMI_FMU_MAX_ENTRIES", "10")
-    refused(fmu_with(tmp_path / "n.fmu"), r"n.fmu has 24 entries, more than the limit of 10")
+    n = len(good_members())
+    refused(fmu_with(tmp_path / "n.fmu"), rf"n.fmu has {n} entries, more than the limit of 10")
     # an end record that understates the count: the records themselves are counted
     understated = fmu_with(tmp_path / "m.fmu", total_override=5)
     parsed = []

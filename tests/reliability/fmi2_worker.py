@@ -126,7 +126,8 @@ class Runner(BaseRunner):
         violations, statuses = [], []
         kind = seq["kind"]
         guid = self.guid if seq.get("guid_ok", True) else "{00000000-bad-guid}"
-        c = lib.fmi2Instantiate(b"fuzz", kind, guid.encode(), b"", C.byref(CB), 0,
+        c = lib.fmi2Instantiate(b"fuzz", kind, guid.encode(), m["resources"].encode(),
+                                C.byref(CB), 0,
                                 int(seq.get("logging", 0)))
         if not c:
             if seq.get("guid_ok", True) and kind in (0, 1):

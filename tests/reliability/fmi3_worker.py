@@ -111,10 +111,12 @@ class Runner(BaseRunner):
         log = bool(seq.get("logging", 0))
         if seq["kind"] == 1:
             return self.lib.fmi3InstantiateCoSimulation(
-                b"fuzz", token, b"", False, log, bool(seq.get("event_mode", 0)), False, None,
+                b"fuzz", token, self.m["resources"].encode(), False, log,
+                bool(seq.get("event_mode", 0)), False, None,
                 0, None, LOG, INTERMEDIATE())
-        return self.lib.fmi3InstantiateModelExchange(b"fuzz", token, b"", False, log, None,
-                                                     LOG)
+        return self.lib.fmi3InstantiateModelExchange(b"fuzz", token,
+                                                     self.m["resources"].encode(), False, log,
+                                                     None, LOG)
 
     def run(self, seq):  # noqa: C901 - one branch per FMI function, like the worker for 2.0
         lib, m = self.lib, self.m

@@ -36,7 +36,9 @@ def extract(name, dest):
         "so": str(root / "binaries" / "linux64" / (ident + ".so")),
         "model": {"vrs": vrs, "nx": len(states), "inputs": by_cau("input"),
                   "outputs": outs, "states": states, "derivatives": derivatives,
-                  "parameters": by_cau("parameter")},
+                  "parameters": by_cau("parameter"),
+                  # what an importer passes (BaseTable reads its record from there)
+                  "resources": (root / "resources").as_uri() + "/"},
         "starts": starts,
         "names": {int(v.get("valueReference")): v.get("name") for v in svs},
     }
@@ -63,5 +65,6 @@ def extract3(name, dest):
         "so": str(root / "binaries" / "x86_64-linux" / (ident + ".so")),
         "model": {"vrs": vrs, "nx": len(states), "inputs": by_cau("input"),
                   "outputs": outs, "states": states, "derivatives": derivatives,
-                  "parameters": by_cau("parameter")},
+                  "parameters": by_cau("parameter"),
+                  "resources": str(root / "resources") + os.sep},
     }
