@@ -335,7 +335,8 @@ mf_status mf_get_output_derivatives(mf_instance *inst, const char *fn, const uns
     const mf_model *m = inst->model;
     int nrows = m->nx + m->ny;
     double *yp = mf_work_fd(inst), *ym = yp + m->ny;
-    double t = inst->dyn.time, dt;
+    const double *explicit_dt = NULL;  /* dy/dt|explicit when the model gives it */
+    double t = inst->dyn.time, dt = 0.0;
     size_t i;
     int j;
     if (nvr == 0) return MF_OK;
@@ -351,22 +352,19 @@ mf_status mf_get_output_derivatives(mf_instance *inst, const char *fn, const uns
             return mf_error(inst, "%s: derivative order %d of \"%s\" is not supported "
                             "(maxOutputDerivativeOrder = 1)", fn, order[i], v->name);
     }
-    if (mf_update_jacobian(inst, fn) != MF_OK) return MF_ERROR;
+    if (mf_update_jacobian(inst, fn) != MF_OK) return MF_ERROR;  /* and the values */
     /* dy/dt = Jyx xdot + Jyu udot + dy/dt|explicit.  The Jacobian does not contain the
        explicit time dependence (sources inside the model): the model's dydt gives it
-       exactly (0 for models without explicit time); a model without dydt gets a central
-       difference in t (yp - ym over 2 dt, and ym = 0, dt = 1/2 below when dydt exists). */
-    if (m->eval_dydt) {   /* computed with the values */
-        if (mf_update_values(inst, fn) != MF_OK) return MF_ERROR;
+       exactly (0 for models without explicit time; sources compute it with the values);
+       a model without dydt gets a central difference in t (yp - ym over 2 dt). */
+    if (m->eval_dydt) {
         if (!all_finite(inst->dy, m->ny))
             return eval_failed(inst, fn, "output time derivative", t);
-        for (j = 0; j < m->ny; j++) yp[j] = inst->dy[j], ym[j] = 0.0;
-        dt = 0.5;
+        explicit_dt = inst->dy;
     } else if (m->dydt) {
         if (m->dydt(inst->p, t, inst->x, inst->u, yp) != 0 || !all_finite(yp, m->ny))
             return eval_failed(inst, fn, "output time derivative", t);
-        for (j = 0; j < m->ny; j++) ym[j] = 0.0;
-        dt = 0.5;
+        explicit_dt = yp;
     } else {
         dt = mf_cbrt(DBL_EPSILON) * (fabs(t) > 1.0 ? fabs(t) : 1.0);
         if (m->eval(inst->p, t + dt, inst->x, inst->u, NULL, yp, NULL) != 0 ||
@@ -375,8 +373,8 @@ mf_status mf_get_output_derivatives(mf_instance *inst, const char *fn, const uns
             return eval_failed(inst, fn, "output time derivative", t);
     }
     for (i = 0; i < nvr; i++) {
-        int row = m->nx + m->vars[vr[i]].index;
-        double s = (yp[m->vars[vr[i]].index] - ym[m->vars[vr[i]].index]) / (2.0 * dt);
+        int k = m->vars[vr[i]].index, row = m->nx + k;
+        double s = explicit_dt ? explicit_dt[k] : (yp[k] - ym[k]) / (2.0 * dt);
         for (j = 0; j < m->nx; j++) s += inst->J[row + (size_t)j * (size_t)nrows] * inst->xdot[j];
         for (j = 0; j < m->nu; j++)
             s += inst->J[row + (size_t)(m->nx + j) * (size_t)nrows] * inst->du[j];
