@@ -64,17 +64,24 @@ def _compile(source: str, out: Path) -> ctypes.CDLL:
 def test_paired_model_gives_the_same_bits(tmp_path, monkeypatch):
     """The multisine source's generated equations as shipped (paired) and generated with
     the pass switched off, compiled: the same outputs to the bit at random parameters
-    and times, so no pair moved a computation past a use."""
+    and times, so no pair moved a computation past a use; and the source's eval and dydt
+    are its combined pass (one generated body) with the same bits."""
     from mountfmi.export import codegen, frontend, package
     with zipfile.ZipFile(ROOT / "fmus" / "BaseMultisine.fmu") as z:
         shipped = z.read("sources/model.c").decode()
-    assert shipped.count("mf_sincos(") >= 64  # every line's angle, in eval and eval_dydt
+    # every line's angle once: eval, dydt and eval_dydt share one generated body
+    assert shipped.count("mf_sincos(") == 32
+    assert "mf_cas_evald(" in shipped and "mf_cas_eval(" not in shipped
+    assert "mf_cas_dydt(" not in shipped
     monkeypatch.setattr(codegen, "pair_sincos", lambda code: code)
     tree = frontend.load_library(package.DEFAULT_LIBRARY)
     unpaired = package.fmu_sources("MountFMI.FMUs.BaseMultisine", tree)[0].model_c
-    assert "mf_sincos(" not in unpaired and unpaired.count("mf_sin(") >= 64
+    assert "mf_sincos(" not in unpaired and unpaired.count("mf_sin(") == 32
     probe = ("\nint probe(const double *p, double t, double *out) {\n"
              "    return MF_MODEL.eval_dydt(p, t, 0, 0, 0, out, out + 3, out + 3 + MF_MODEL.nw);\n"
+             "}\nint probe_apart(const double *p, double t, double *out) {\n"
+             "    return MF_MODEL.eval(p, t, 0, 0, 0, out, out + 3) |\n"
+             "           MF_MODEL.dydt(p, t, 0, 0, out + 3 + MF_MODEL.nw);\n"
              "}\nint nw(void) { return MF_MODEL.nw; }\nint np_(void) { return MF_MODEL.np; }\n")
     libs = [_compile(src + probe, tmp_path / f"m{k}.so")
             for k, src in enumerate((shipped, unpaired))]
@@ -84,11 +91,12 @@ def test_paired_model_gives_the_same_bits(tmp_path, monkeypatch):
     times = rng.uniform(-50.0, 5000.0, 200)
     dp = ctypes.POINTER(ctypes.c_double)
     outs = []
-    for lib in libs:
-        lib.probe.argtypes = [dp, ctypes.c_double, dp]
+    for lib, fn in ((libs[0], "probe"), (libs[1], "probe"), (libs[0], "probe_apart")):
+        getattr(lib, fn).argtypes = [dp, ctypes.c_double, dp]
         res = np.zeros((times.size, 3 + nw + 3))
         for row, t in zip(res, times):
-            assert lib.probe(p.ctypes.data_as(dp), t, row.ctypes.data_as(dp)) == 0
+            assert getattr(lib, fn)(p.ctypes.data_as(dp), t, row.ctypes.data_as(dp)) == 0
         outs.append(res)
     assert np.all(np.isfinite(outs[0]))
     assert np.array_equal(outs[0].view(np.uint64), outs[1].view(np.uint64))
+    assert np.array_equal(outs[0].view(np.uint64), outs[2].view(np.uint64))

@@ -50,7 +50,8 @@ def register_cli(subparsers) -> None:
     p.add_argument("--plot", default=None, help="also draw a Bode figure (PNG, PDF, SVG)")
     p.add_argument("--fmu-dir", default=None, help="folder with the FMUs (default fmus/)")
     p.add_argument("--tolerance", type=float, default=None,
-                   help="FMU integrator relative tolerance (default 1e-10)")
+                   help="FMU integrator relative tolerance (default 1e-10; 1e-6 with the "
+                        "co-simulation master, whose coupling error is ~1e-4)")
     p.add_argument("--fmi", default="2", metavar="2|3",
                    help="FMI version of the FMUs: 2 (default, fmus/) or 3 (fmus/fmi3/)")
     p.set_defaults(func=_cmd_run)

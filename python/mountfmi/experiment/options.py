@@ -13,8 +13,10 @@ import numpy as np
 DEFAULTS = {
     # shared
     "tolerance": None,           # FMU integrator rtol, atol = 1e-6 rtol [m] (None:
-                                 # 1e-10 direct; 1e-8 master, whose coupling error
-                                 # is ~1e-3: a tighter FMU tolerance buys nothing)
+                                 # 1e-10 direct; 1e-6 master, whose coupling error
+                                 # is ~1e-4: a tighter FMU tolerance buys nothing --
+                                 # 1e-8 gave the same curves to 3 digits, with the
+                                 # mount taking 17 instead of 10 evaluations a step)
     "amplitude": 1e-3,           # base displacement amplitude [m] (per line: total rms)
     "spp": None,                 # samples per period of the highest frequency of a run
                                  # (None: 10 direct; 32 master, whose default

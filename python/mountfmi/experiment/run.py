@@ -31,7 +31,7 @@ def transmissibility(mount: str, freq_hz, params: Optional[dict] = None,
     mount: one of the catalogue's (mountfmi.mounts.names(fmu_dir)). params: its
     parameters (defaults: the FMUs' start values; names and ranges checked against the
     catalogue's table of the mount). options (all optional): tolerance (FMU rtol; 1e-10 direct,
-    1e-8 master), spp (samples per period of the highest frequency of a run; 10 direct,
+    1e-6 master), spp (samples per period of the highest frequency of a run; 10 direct,
     32 master), h_max, h_limit, amplitude [m]; engine ("direct" for monolithic,
     "master"); master={...} passed to cosim.Master (e.g. algorithm, extrapolation --
     "max" by default here --, kernel); stepped sine: settle_tol, check_periods,
@@ -82,7 +82,7 @@ def transmissibility(mount: str, freq_hz, params: Optional[dict] = None,
     if o["h_limit"] is None:
         o["h_limit"] = 0.05
     if o["tolerance"] is None:
-        o["tolerance"] = 1e-10 if direct else 1e-8
+        o["tolerance"] = 1e-10 if direct else 1e-6
     if o["max_offset"] is None:
         o["max_offset"] = 0.005 if direct else 0.01
     if o["settle_tol"] is None:
