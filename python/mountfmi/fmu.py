@@ -99,14 +99,35 @@ class LoadedFMU:
     def names(self, causality: str) -> list[str]:
         return [v.name for v in self.md.modelVariables if v.causality == causality]
 
+    def _index(self) -> tuple[dict, dict]:
+        """(name -> variable, array name -> elements), made once per FMU: the master
+        asks for them at every parameter set (hundreds a curve)."""
+        idx = self.__dict__.get("_idx")
+        if idx is None:
+            by_name = {v.name: v for v in self.md.modelVariables}
+            sizes: dict[str, int] = {}
+            for v in self.md.modelVariables:
+                shape = getattr(v, "shape", None) or ()
+                if shape:   # FMI 3: one array variable
+                    sizes[v.name] = int(np.prod(shape))
+            for name in by_name:   # FMI 2: the scalars name[1] ... name[n], counted from 1
+                if name.endswith("[1]"):
+                    base, n = name[:-3], 1
+                    while f"{base}[{n + 1}]" in self.vr:
+                        n += 1
+                    if base not in by_name:
+                        sizes[base] = n
+            idx = self.__dict__["_idx"] = (by_name, sizes)
+        return idx
+
     def variable(self, name: str):
         """The variable `name`; for an array in FMI 2 (scalars name[1] ... name[n]) its
         first element, which has the causality and attributes of them all."""
-        for v in self.md.modelVariables:
-            if v.name == name:
-                return v
+        by_name, _ = self._index()
+        if name in by_name:
+            return by_name[name]
         if self.array_size(name):
-            return self.variable(f"{name}[1]")
+            return by_name[f"{name}[1]"]
         raise FMUError(f"{self.path.name} has no variable {name!r}")
 
     def has(self, name: str) -> bool:
@@ -117,14 +138,7 @@ class LoadedFMU:
         """Elements of the array variable `name` of a Modelica array: in FMI 3 one array
         variable (its Dimension), in FMI 2, which has no arrays, the scalars name[1] ...
         name[n]; None when `name` is no array."""
-        if name in self.vr:
-            v = next(v for v in self.md.modelVariables if v.name == name)
-            shape = getattr(v, "shape", None) or ()
-            return int(np.prod(shape)) if shape else None
-        n = 0
-        while f"{name}[{n + 1}]" in self.vr:
-            n += 1
-        return n or None
+        return self._index()[1].get(name)
 
     def refs(self, name: str, value) -> tuple[list[int], list[float]]:
         """(value references, values) that set the variable `name` to `value`: a number,

@@ -270,6 +270,48 @@ def test_inputs_follow_their_polynomial_until_set_again(oscillator):
     assert abs(y3 - x_held[0]) < 1e-11
 
 
+def test_values_after_a_step_are_those_of_the_new_point(oscillator):
+    """doStep takes the values at the new communication point from its last stage when
+    that was evaluated there (same time, states and inputs), else evaluates them: either
+    way getReal after the step gives the bits Model Exchange gives at that time, state
+    and input -- through steps with input derivatives of every order, internal steps
+    rejected (a loose tolerance, long steps), and an input -0.0 without derivatives (the
+    last stage saw +0.0: evaluated again)."""
+    unknowns = [Y, V, VR["dx1"], VR["dx2"], VR["F_spring"]]
+    cs, me = slave(oscillator), model(oscillator, "osc_me_values")
+    try:
+        init_cs(cs, 1e-4, None, u0=0.3)
+        me.setupExperiment(startTime=0.0)
+        me.enterInitializationMode()
+        me.exitInitializationMode()
+        me.newDiscreteStates()
+        me.enterContinuousTimeMode()
+        t, seen = 0.0, []
+        plan = [(0.3, [0.5, -0.2, 0.9]), (None, None), (-0.0, None), (0.1, [2.0]),
+                (0.2, [0.0, 1.5]), (None, None), (0.7, [-1.0, 0.0, 3.0])]
+        for u, du in plan * 3:
+            if u is not None:
+                cs.setReal([U], [u])
+            if du is not None:
+                cs.setRealInputDerivatives([U] * len(du), list(range(1, len(du) + 1)), du)
+            cs.doStep(t, 0.7)
+            t += 0.7
+            got = np.array(cs.getReal(unknowns))
+            x = cs.getReal([VR["x1"], VR["x2"]])
+            u_now = cs.getReal([U])[0]
+            seen.append(np.signbit(u_now) and u_now == 0.0)
+            me.setTime(t)
+            me.setContinuousStates((ctypes.c_double * 2)(*x), 2)
+            me.setReal([U], [u_now])
+            want = np.array(me.getReal(unknowns))
+            assert np.array_equal(got.view(np.uint64), want.view(np.uint64)), (t, got, want)
+        assert stats(cs)[1] > 0      # some internal steps were rejected
+        assert any(seen)             # and the -0.0 input was held as it is
+    finally:
+        cs.freeInstance()
+        me.freeInstance()
+
+
 def test_tunable_parameter_change_during_simulation(oscillator):
     s = slave(oscillator)
     try:

@@ -45,6 +45,7 @@ typedef struct {
     mf_instance *inst;
     double t0;          /* communication point: the Taylor expansion point of the inputs */
     double *k[7], *x0, *yn, *yt, *ut;
+    double *y, *w;      /* where rhs() puts the outputs and locals too (NULL: nowhere) */
 } rk_ctx;
 
 /* xdot at t0 + tau with inputs following the Taylor polynomial of the derivatives set
@@ -58,7 +59,7 @@ static int rhs(rk_ctx *c, double tau, const double *x, double *out) {
         c->ut[i] = inst->u[i] + tau * (d1[i] + tau * (d2[i] / 2.0 + tau * d3[i] / 6.0));
     if (mf_table_fill(inst, c->t0 + tau, c->ut, NULL) != 0) return 1;
     inst->dyn.n_evals++;
-    if (m->eval(inst->p, c->t0 + tau, x, c->ut, out, NULL, NULL) != 0) return 1;
+    if (m->eval(inst->p, c->t0 + tau, x, c->ut, out, c->y, c->w) != 0) return 1;
     for (i = 0; i < m->nx; i++)
         if (!isfinite(out[i])) return 1;
     return 0;
@@ -93,8 +94,14 @@ static double initial_step(rk_ctx *c, int nx, double H, double atol, double rtol
     return h0 < H ? h0 : H;
 }
 
-static mf_status integrate(mf_instance *inst, const char *fn, double t0, double H) {
+/* *at_end: whether the last evaluation (the error estimate's stage of the last step, at
+   t0 + H, the new states and the inputs there) also put the outputs and locals in place
+   and xdot in inst->xdot: the values at the new communication point, which doStep then
+   need not evaluate again.  Not for models whose evaluation differs there (explicit time
+   in the outputs: eval_dydt; tables: their spline derivatives). */
+static mf_status integrate(mf_instance *inst, const char *fn, double t0, double H, int *at_end) {
     const mf_model *m = inst->model;
+    const int values_at_end = m->eval_dydt == NULL && m->table_file == NULL;
     const int nx = m->nx;
     const double rtol = inst->dyn.rtol, atol = rtol * MF_ATOL_SCALE;
     double *w = mf_work_integrator(inst);
@@ -109,6 +116,8 @@ static mf_status integrate(mf_instance *inst, const char *fn, double t0, double 
     c.yn = w + 8u * nx;
     c.yt = w + 9u * nx;
     c.ut = w + 10u * nx;
+    c.y = c.w = NULL;
+    *at_end = 0;
     memcpy(c.x0, inst->x, (size_t)nx * sizeof(double));
 
     /* The first stage is recomputed at every communication point (not reused from the
@@ -181,7 +190,9 @@ static mf_status integrate(mf_instance *inst, const char *fn, double t0, double 
             for (i = 0; i < nx; i++)
                 c.yn[i] = x[i] + hh * (a71 * k[0][i] + a73 * k[2][i] + a74 * k[3][i] +
                                        a75 * k[4][i] + a76 * k[5][i]);
+            if (last && values_at_end) c.y = inst->y, c.w = inst->w;
             failed = rhs(&c, tend, c.yn, k[6]);
+            c.y = c.w = NULL;
         }
         if (failed) {
             /* A too-large trial step can leave the model's domain (e.g. a negative gap):
@@ -223,6 +234,7 @@ static mf_status integrate(mf_instance *inst, const char *fn, double t0, double 
             tmp = k[0]; k[0] = k[6]; k[6] = tmp;  /* FSAL: f(t_new, x_new) is the next k1 */
             tau = tend;
             inst->dyn.n_accepted++;
+            *at_end = last && values_at_end;
             /* A last step shortened to hit t0 + H says nothing against the step that was
                planned, so carry the larger of the planned and the proposed step. */
             carry = (last && hh < h && h > hnew) ? h : hnew;
@@ -238,6 +250,7 @@ static mf_status integrate(mf_instance *inst, const char *fn, double t0, double 
         }
     }
     inst->dyn.h_next = carry;
+    if (*at_end) memcpy(inst->xdot, c.k[0], (size_t)nx * sizeof(double));  /* FSAL's k7 */
     return MF_OK;
 }
 
@@ -262,7 +275,9 @@ mf_status mf_do_step(mf_instance *inst, const char *fn, double cp, double h) {
     const mf_model *m = inst->model;
     double t = inst->dyn.time;
     double *x0 = mf_work_integrator(inst) + 7u * (size_t)m->nx;
-    double *u0 = mf_work_integrator(inst) + 10u * (size_t)m->nx + (size_t)m->nu;
+    double *ut = mf_work_integrator(inst) + 10u * (size_t)m->nx;  /* the last rhs() inputs */
+    double *u0 = ut + m->nu;
+    int at_end = 0;
     if (!isfinite(h) || !(h > 0))
         return mf_error(inst, "%s: communicationStepSize %g must be positive and finite", fn, h);
     if (!isfinite(cp) || !mf_time_close(cp, t))
@@ -275,7 +290,7 @@ mf_status mf_do_step(mf_instance *inst, const char *fn, double cp, double h) {
                             cp, cp + h, stop);
     }
     if (m->nx > 0) {
-        if (integrate(inst, fn, cp, h) != MF_OK) {
+        if (integrate(inst, fn, cp, h, &at_end) != MF_OK) {
             /* Leave the instance at the last communication point, which is what
                fmi2LastSuccessfulTime reports; the failure time is in the message. */
             memcpy(inst->x, x0, (size_t)m->nx * sizeof(double));
@@ -295,7 +310,11 @@ mf_status mf_do_step(mf_instance *inst, const char *fn, double cp, double h) {
         advance_inputs(inst, h);
     }
     mf_invalidate(inst);
-    if (mf_update_values(inst, fn) != MF_OK) {
+    /* the values at the new point: those of the last stage when it was evaluated with
+       exactly these inputs (advance_inputs gives the same bits as rhs(), but keeps an
+       input without derivatives as it is, -0.0 included), else evaluated now */
+    if ((at_end && memcmp(ut, inst->u, (size_t)m->nu * sizeof(double)) == 0
+             ? mf_adopt_values(inst, fn) : mf_update_values(inst, fn)) != MF_OK) {
         if (m->nx > 0) memcpy(inst->x, x0, (size_t)m->nx * sizeof(double));
         if (m->nu > 0) memcpy(inst->u, u0, 4u * (size_t)m->nu * sizeof(double));
         inst->dyn.time = t;

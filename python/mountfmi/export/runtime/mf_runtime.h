@@ -250,6 +250,7 @@ MF_INTERNAL const char *mf_name_of(const mf_instance *inst, mf_kind kind, int in
 MF_INTERNAL void mf_invalidate(mf_instance *inst);
 /* Makes x (from start(p) while x_from_start), xdot, y, w valid at the current point. */
 MF_INTERNAL mf_status mf_update_values(mf_instance *inst, const char *fn);
+MF_INTERNAL mf_status mf_adopt_values(mf_instance *inst, const char *fn);
 MF_INTERNAL mf_status mf_update_jacobian(mf_instance *inst, const char *fn);
 /* Runs MF_MODEL.check; logs every violated condition. */
 MF_INTERNAL mf_status mf_run_check(mf_instance *inst, const char *fn);

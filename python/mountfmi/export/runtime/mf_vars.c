@@ -112,6 +112,18 @@ mf_status mf_update_values(mf_instance *inst, const char *fn) {
     return MF_OK;
 }
 
+/* The values at the current (t, x, u) taken from an evaluation made there already (the
+   last stage of a doStep, mf_integrator.c: xdot in inst->xdot, y and w in place), with
+   the checks mf_update_values makes; a non-finite result is evaluated again there, which
+   reports it. */
+mf_status mf_adopt_values(mf_instance *inst, const char *fn) {
+    const mf_model *m = inst->model;
+    if (!all_finite(inst->xdot, m->nx) || !all_finite(inst->y, m->ny) || !all_finite(inst->w, m->nw))
+        return mf_update_values(inst, fn);
+    inst->values_valid = 1;
+    return MF_OK;
+}
+
 mf_status mf_update_jacobian(mf_instance *inst, const char *fn) {
     const mf_model *m = inst->model;
     int n = (m->nx + m->ny) * (m->nx + m->nu);
