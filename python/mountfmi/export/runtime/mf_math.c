@@ -1099,12 +1099,37 @@ static int reduce_large(double ax, mf_dd *r)
     return n;
 }
 
+/* The exact product of the sine and cosine reduction and kernels.  Where the processor
+   always has a fused multiply-add (aarch64) it is p = a b, e = fma(a, b, -p): exact, so
+   the same double-double as Dekker's two_prod and the same bits, in a third of the
+   operations (the operands here lie between 2^-60 and 2^31: no overflow, no underflow).
+   x86_64 has no fused multiply-add before 2013 (and a run-time choice would need state:
+   zig's compiler runtime does not fill in __builtin_cpu_supports), so Dekker's there. */
+#if defined(__GNUC__) && defined(__aarch64__) && defined(__ARM_FEATURE_FMA)
+MF_INLINE mf_dd trig_prod(double a, double b)
+{
+    double p = a * b;
+    return dd_make(p, __builtin_fma(a, b, -p));
+}
+#else
+#define trig_prod two_prod
+#endif
+
+/* dd_div with trig_prod */
+MF_INLINE mf_dd trig_div(mf_dd a, mf_dd b)
+{
+    double ib = 1.0 / b.hi, q1 = a.hi * ib;
+    mf_dd p = trig_prod(q1, b.hi);
+    double rem = (((a.hi - p.hi) - p.lo) + a.lo) - q1 * b.lo;
+    return fast_two_sum(q1, rem * ib);
+}
+
 /* ax = n pi/2 + r for pi/4 < ax < inf; returns n mod 4, r in dd (|r| <= pi/4 + 1e-16) */
 static int trig_reduce(double ax, mf_dd *r)
 {
     if (ax < 0x1p30) { /* Cody-Waite: pi/2 in three 53-bit pieces, exact products */
         double fk = (ax * TWO_OVER_PI + SHIFT) - SHIFT;
-        mf_dd p1 = two_prod(fk, PIO2_1), p2 = two_prod(fk, PIO2_2), s, t;
+        mf_dd p1 = trig_prod(fk, PIO2_1), p2 = trig_prod(fk, PIO2_2), s, t;
         double s1 = ax - p1.hi; /* exact (Sterbenz) */
         s = two_sum(s1, -p1.lo);
         t = two_sum(s.hi, -p2.hi);
@@ -1128,11 +1153,11 @@ static int quadrant(double ax, mf_dd *r)
 /* sin(rh + rl) for |r| <= pi/4 + 1e-16, relative error < 2^-58 */
 static mf_dd sin_kernel(double rh, double rl)
 {
-    mf_dd z = two_prod(rh, rh), c, u, s;
+    mf_dd z = trig_prod(rh, rh), c, u, s;
     double zz = z.hi, t5;
-    c = two_prod(zz, rh); /* r^3 */
+    c = trig_prod(zz, rh); /* r^3 */
     c.lo += z.lo * rh;
-    u = two_prod(c.hi, SIXTH_HI); /* r^3/6 */
+    u = trig_prod(c.hi, SIXTH_HI); /* r^3/6 */
     u.lo += c.hi * SIXTH_LO + c.lo * SIXTH_HI;
     t5 = c.hi * zz *
          (SIN_C[0] +
@@ -1147,12 +1172,12 @@ static mf_dd sin_kernel(double rh, double rl)
 /* cos(rh + rl) for |r| <= pi/4 + 1e-16, relative error < 2^-58 */
 static mf_dd cos_kernel(double rh, double rl)
 {
-    mf_dd z = two_prod(rh, rh), w, q, v;
+    mf_dd z = trig_prod(rh, rh), w, q, v;
     double zz = z.hi, t6;
     w = fast_two_sum(1.0, -0.5 * zz); /* 1 - r^2/2 */
-    q = two_prod(zz, zz);             /* r^4 */
+    q = trig_prod(zz, zz);             /* r^4 */
     q.lo += 2.0 * zz * z.lo;
-    v = two_prod(q.hi, D24_HI); /* r^4/24 */
+    v = trig_prod(q.hi, D24_HI); /* r^4/24 */
     v.lo += q.hi * D24_LO + q.lo * D24_HI;
     t6 = q.hi * zz *
          (COS_C[0] +
@@ -1237,7 +1262,7 @@ MF_MATH_INTERNAL double mf_tan(double x)
     n = quadrant(ax, &r);
     s = sin_kernel(r.hi, r.lo);
     c = cos_kernel(r.hi, r.lo);
-    res = (n & 1) ? -dd_round(dd_div(c, s)) : dd_round(dd_div(s, c));
+    res = (n & 1) ? -dd_round(trig_div(c, s)) : dd_round(trig_div(s, c));
     return is_neg(x) ? -res : res;
 }
 
