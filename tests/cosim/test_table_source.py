@@ -132,6 +132,32 @@ def test_base_source_and_the_assembly_use_a_copy_with_the_record():
         assert z.read("resources/table.csv").decode() == tab.csv_text()
 
 
+def test_table_copies_are_pruned_to_the_most_recently_used(tmp_path, monkeypatch):
+    """A study over many records keeps TABLE_COPIES copies, not one per record: the least
+    recently used go when a new one is made, and a reused one counts as used."""
+    import os
+    import tempfile
+    from mountfmi.cosim import assembly
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))
+    monkeypatch.setattr(assembly, "TABLE_COPIES", 4)
+    tabs = [_record(n=20, seed=k) for k in range(7)]
+    paths = []
+    for k, tab in enumerate(tabs[:4]):
+        paths.append(table_fmu(FMU2, tab))
+        os.utime(paths[-1], (1000.0 + k, 1000.0 + k))   # made in this order
+    root = paths[0].parent.parent
+    assert len(list(root.iterdir())) == 4
+    assert table_fmu(FMU2, tabs[0]) == paths[0]          # reused: now the newest
+    for tab in tabs[4:]:
+        table_fmu(FMU2, tab)
+    left = {d.name for d in root.iterdir()}
+    assert len(left) == 4
+    assert paths[0].parent.name in left                  # kept: used most recently of the old
+    assert not any(p.parent.name in left for p in paths[1:])
+    with zipfile.ZipFile(table_fmu(FMU2, tabs[6])) as z:  # the newest is whole
+        assert z.read("resources/table.csv").decode() == tabs[6].csv_text()
+
+
 @pytest.mark.parametrize("bad", [
     ([0, 1, 2], [0, 0, 0], "at least 4"),
     ([0, 1, 1, 2], [0, 0, 0, 0], "increase strictly"),

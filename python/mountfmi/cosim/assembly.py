@@ -21,6 +21,7 @@ body and the base excitation).
 """
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import os
 import time
@@ -609,10 +610,16 @@ def source_key(signal, fmu_dir=None):
     return (kind, base_table(signal).digest) if kind == "table" else kind
 
 
+#: how many records' table FMU copies `table_fmu` keeps (the least recently used go)
+TABLE_COPIES = 32
+
+
 def table_fmu(fmu, table) -> Path:
     """A copy of the table source FMU `fmu` whose resources/table.csv is `table`
     (excitation.Table), made once per record in this user's private temporary folder:
-    the FMU reads its table from resources/ at instantiation."""
+    the FMU reads its table from resources/ at instantiation.  The folder keeps the
+    TABLE_COPIES most recently used copies (a reuse counts as a use); older ones are
+    removed when a new one is made, so a study over many records does not fill it."""
     import hashlib
     import zipfile
     from ..cache import private_tmp, write_private
@@ -622,6 +629,8 @@ def table_fmu(fmu, table) -> Path:
     folder = private_tmp() / "tables" / key
     out = folder / fmu.name
     if out.is_file():
+        with contextlib.suppress(OSError):
+            os.utime(out)   # used now: the pruning below keeps it
         return out
     folder.mkdir(parents=True, exist_ok=True, mode=0o700)
     import io
@@ -633,7 +642,23 @@ def table_fmu(fmu, table) -> Path:
             body = text if info.filename == "resources/table.csv" else src.read(info)
             dst.writestr(info, body)
     write_private(out, buf.getvalue())
+    _prune_tables(folder.parent, keep=folder)
     return out
+
+
+def _prune_tables(root: Path, keep: Path) -> None:
+    """Remove all but the TABLE_COPIES most recently used copies under `root` (by the
+    time of their FMU file; a folder without one is a leftover and goes too)."""
+    import shutil
+    used = []
+    for d in root.iterdir():
+        if not d.is_dir() or d == keep:
+            continue
+        times = [f.stat().st_mtime for f in d.glob("*.fmu") if f.is_file()]
+        used.append((max(times) if times else float("-inf"), d))
+    used.sort(reverse=True)
+    for _, d in used[TABLE_COPIES - 1:]:
+        shutil.rmtree(d, ignore_errors=True)
 
 
 #: the envelope parameters every source FMU has, at their neutral values (set on every
