@@ -78,7 +78,9 @@ def test_a_missing_toolchain_is_one_message_naming_the_pip_package(monkeypatch):
     assert problems[-1].startswith("cannot check the binaries:") and "ziglang==0.17.1" in problems[-1]
 
 
-def test_build_is_deterministic(tmp_path):
+def test_build_is_deterministic(tmp_path, monkeypatch):
+    # the model's code compiled twice, not the second time from the object cache
+    monkeypatch.setenv("MOUNTFMI_OBJECT_CACHE", "0")
     a = package.build_all(package.DEFAULT_LIBRARY, tmp_path / "a", ["SeriesMount"])[0].path
     b = package.build_all(package.DEFAULT_LIBRARY, tmp_path / "b", ["SeriesMount"])[0].path
     assert a.read_bytes() == b.read_bytes()

@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import atexit
 import concurrent.futures
+import contextlib
 import dataclasses
 import hashlib
 import json
@@ -292,9 +293,68 @@ _OBJECT_LOCK = threading.Lock()
 _OBJECT_DIR: Path | None = None
 
 
-def _object(target: str, flags: list[str], name: str, text: str, src: Path) -> Path:
-    """Compile one runtime source once per process and target: every FMU links the same
-    runtime objects (compiling the shared runtime was ~90 % of the build time)."""
+#: entries of the user's object cache kept (the least recently used go beyond it)
+OBJECT_CACHE_ENTRIES = 4000
+
+
+def _object_cache() -> Path | None:
+    """The user's cache of compiled objects (`<cache>/objects`, private like every cache
+    of native code: mountfmi.cache), or None: MOUNTFMI_OBJECT_CACHE=0, or not usable."""
+    if os.environ.get("MOUNTFMI_OBJECT_CACHE", "1") == "0":
+        return None
+    from .. import cache
+    try:
+        return cache.owned_dir(cache.cache_home() / "objects")
+    except OSError:
+        return None
+
+
+def _cached_object(folder: Path | None, key: str) -> bytes | None:
+    """The object stored under `key` if its bytes still have the SHA-256 stored with
+    them (a truncated or altered entry is removed and compiled again), else None."""
+    if folder is None:
+        return None
+    from .. import cache
+    obj, sha = folder / f"{key}.o", folder / f"{key}.o.sha256"
+    try:
+        data = cache.read_private(obj)
+        ok = cache.sha256_bytes(data) == cache.read_private(sha, limit=128).decode().strip()
+    except (OSError, UnicodeDecodeError):
+        return None
+    if not ok:
+        for f in (obj, sha):
+            with contextlib.suppress(OSError):
+                f.unlink()
+        return None
+    with contextlib.suppress(OSError):
+        os.utime(obj)   # used: the pruning keeps it
+    return data
+
+
+def _store_object(folder: Path | None, key: str, data: bytes) -> None:
+    if folder is None:
+        return
+    from .. import cache
+    try:
+        cache.write_private(folder / f"{key}.o", data)
+        cache.write_private(folder / f"{key}.o.sha256", cache.sha256_bytes(data).encode())
+        objs = list(folder.glob("*.o"))
+        if len(objs) > OBJECT_CACHE_ENTRIES:   # the least recently used quarter goes
+            objs.sort(key=lambda f: f.stat().st_mtime)
+            for f in objs[:len(objs) - OBJECT_CACHE_ENTRIES * 3 // 4]:
+                for g in (f, f.with_name(f.name + ".sha256")):
+                    with contextlib.suppress(OSError):
+                        g.unlink()
+    except OSError:
+        pass   # a cache that cannot be written only costs compile time
+
+
+def _object(target: str, flags: list[str], name: str, text: str, src: Path,
+            what: str | None = None) -> Path:
+    """Compile one C source once per content: once per process (every FMU links the same
+    runtime objects; compiling the shared runtime was ~90 % of the build time) and, through
+    the user's object cache, once across builds (keyed by zig's version, the target, the
+    flags and the text with the headers), so a rebuild compiles only what changed."""
     global _OBJECT_DIR
     key = hashlib.sha256("\0".join([toolchain.ZIGLANG_VERSION, target, *flags, name, text])
                          .encode()).hexdigest()
@@ -308,10 +368,17 @@ def _object(target: str, flags: list[str], name: str, text: str, src: Path) -> P
     # compiled outside the lock (threads build other FMUs meanwhile); a race compiles the
     # same bytes twice, and the rename makes the cached file appear whole
     tmp = obj.with_suffix(f".{threading.get_ident()}.tmp.o")
-    try:
-        toolchain.compile_object(target, src / name, tmp, flags, f"{name} ({target})")
-    except toolchain.CompileError as exc:
-        raise BuildError(str(exc)) from None
+    folder = _object_cache()
+    data = _cached_object(folder, key)
+    if data is not None:   # the verified bytes, linked from this process's own folder
+        tmp.write_bytes(data)
+    else:
+        try:
+            toolchain.compile_object(target, src / name, tmp, flags,
+                                     what or f"{name} ({target})")
+        except toolchain.CompileError as exc:
+            raise BuildError(str(exc)) from None
+        _store_object(folder, key, tmp.read_bytes())
     os.replace(tmp, obj)
     with _OBJECT_LOCK:
         _OBJECT_CACHE[key] = obj
@@ -339,13 +406,9 @@ def _compile_targets(files, identifier, workdir, extra_flags, fmi_version, targe
     for target in targets:
         objects = []
         for name in sorted(n for n in files if n.endswith(".c")):
-            if name == "model.c":  # the model's own code: compiled for this FMU
-                obj = workdir / target / "model.o"
-                obj.parent.mkdir(parents=True, exist_ok=True)
-                toolchain.compile_object(target, src / name, obj, flags,
-                                         f"{identifier} ({target})")
-            else:  # the shared runtime: the headers are part of the key
-                obj = _object(target, flags, name, files[name] + header_text, src)
+            # the model's own code and the shared runtime alike, the headers part of the key
+            obj = _object(target, flags, name, files[name] + header_text, src,
+                          f"{identifier} ({target})" if name == "model.c" else None)
             objects.append(obj)
         lib = workdir / target / "out" / f"{identifier}{toolchain.TARGETS[target].suffix}"
         built[target] = toolchain.link_shared(target, objects, lib, identifier).read_bytes()
