@@ -293,8 +293,10 @@ _OBJECT_LOCK = threading.Lock()
 _OBJECT_DIR: Path | None = None
 
 
-#: entries of the user's object cache kept (the least recently used go beyond it)
+#: entries of the user's object cache kept (the least recently used go beyond it, checked
+#: at the first object a process stores)
 OBJECT_CACHE_ENTRIES = 4000
+_OBJECTS_PRUNED = False
 
 
 def _object_cache() -> Path | None:
@@ -338,6 +340,10 @@ def _store_object(folder: Path | None, key: str, data: bytes) -> None:
     try:
         cache.write_private(folder / f"{key}.o", data)
         cache.write_private(folder / f"{key}.o.sha256", cache.sha256_bytes(data).encode())
+        global _OBJECTS_PRUNED
+        if _OBJECTS_PRUNED:   # once per process: not a listing of the folder per compile
+            return
+        _OBJECTS_PRUNED = True
         objs = list(folder.glob("*.o"))
         if len(objs) > OBJECT_CACHE_ENTRIES:   # the least recently used quarter goes
             objs.sort(key=lambda f: f.stat().st_mtime)
