@@ -1,6 +1,7 @@
 """codegen.pair_sincos: a sin and a cos of one angle in CasADi's C become one mf_sincos
-call only where that cannot change what the function computes; compiled, the paired and
-the unpaired code give the same bits."""
+call, and codegen.pair_sincos2: two such calls one mf_sincos2, only where that cannot
+change what the function computes; compiled, the paired and the unpaired code give the
+same bits (the shipped source, and random straight-line programs with reused scalars)."""
 import ctypes
 import shutil
 import subprocess
@@ -10,7 +11,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from mountfmi.export.codegen import pair_sincos
+from mountfmi.export.codegen import pair_sincos, pair_sincos2
 
 ROOT = Path(__file__).resolve().parents[2]
 RUNTIME = ROOT / "python" / "mountfmi" / "export" / "runtime"
@@ -69,8 +70,8 @@ def test_paired_model_gives_the_same_bits(tmp_path, monkeypatch):
     from mountfmi.export import codegen, frontend, package
     with zipfile.ZipFile(ROOT / "fmus" / "BaseMultisine.fmu") as z:
         shipped = z.read("sources/model.c").decode()
-    # every line's angle once: eval, dydt and eval_dydt share one generated body
-    assert shipped.count("mf_sincos(") == 32
+    # every line's angle once, two by two: eval, dydt and eval_dydt share one body
+    assert shipped.count("mf_sincos2(") == 16 and shipped.count("mf_sincos(") == 0
     assert "mf_cas_evald(" in shipped and "mf_cas_eval(" not in shipped
     assert "mf_cas_dydt(" not in shipped
     monkeypatch.setattr(codegen, "pair_sincos", lambda code: code)
@@ -100,3 +101,90 @@ def test_paired_model_gives_the_same_bits(tmp_path, monkeypatch):
     assert np.all(np.isfinite(outs[0]))
     assert np.array_equal(outs[0].view(np.uint64), outs[1].view(np.uint64))
     assert np.array_equal(outs[0].view(np.uint64), outs[2].view(np.uint64))
+
+
+def test_two_pairs_become_one_call_with_the_second_angle_moved_up():
+    code = _body("a1=arg[0][0];", "mf_sincos(a1,&a2,&a3);", "a4=(a2*a3);", "a5=arg[0][1];",
+                 "a5=(a5+a1);", "mf_sincos(a5,&a6,&a7);", "res[0][0]=(a4+a6+a7);")
+    out = pair_sincos2(code)
+    assert out == _body("a1=arg[0][0];", "a5=arg[0][1];", "a5=(a5+a1);",
+                        "mf_sincos2(a1,a5,&a2,&a3,&a6,&a7);", "a4=(a2*a3);",
+                        "res[0][0]=(a4+a6+a7);")
+
+
+@pytest.mark.parametrize("lines, why", [
+    (["a4=(a2+a1);", "mf_sincos(a4,&a5,&a6);"], "the second angle needs the first's sine"),
+    (["a9=(a8*a1);", "a8=arg[0][1];", "mf_sincos(a8,&a5,&a6);"],
+     "a statement that stays reads what a moved one writes"),
+    (["a5=(a1*a1);", "a4=arg[0][1];", "mf_sincos(a4,&a5,&a6);"],
+     "a statement that stays writes the second call's result"),
+    (["a9=(a6*a1);", "a4=arg[0][1];", "mf_sincos(a4,&a5,&a6);"],
+     "a statement that stays reads the second call's result"),
+    (["a9=(a1*a1);", "a9=arg[0][1];", "mf_sincos(a9,&a5,&a6);"],
+     "a statement that stays writes what a moved one writes"),
+    (["a4=arg[0][1];", "if (res[1]!=0) res[1][0]=a2;", "mf_sincos(a4,&a5,&a6);"],
+     "not straight-line scalar code in between"),
+    (["a2=arg[0][1];", "mf_sincos(a2,&a5,&a6);"],
+     "a moved statement writes the first call's result"),
+])
+def test_no_double_pair_when_it_could_change_a_result(lines, why):
+    code = _body("a1=arg[0][0];", "a8=arg[0][2];", "mf_sincos(a1,&a2,&a3);", *lines,
+                 "res[0][0]=(a2+a3+a5+a6+a1);")
+    assert pair_sincos2(code) == code, why
+
+
+def test_the_first_angle_may_change_in_between():
+    """The merged call reads both angles before anything in between runs."""
+    code = _body("a1=arg[0][0];", "mf_sincos(a1,&a2,&a3);", "a4=arg[0][1];", "a1=(a4*a4);",
+                 "mf_sincos(a4,&a5,&a6);", "res[0][0]=(a1+a2+a3+a5+a6);")
+    assert _body("a1=arg[0][0];", "a4=arg[0][1];", "mf_sincos2(a1,a4,&a2,&a3,&a5,&a6);",
+                 "a1=(a4*a4);", "res[0][0]=(a1+a2+a3+a5+a6);") == pair_sincos2(code)
+
+
+def _random_program(rng, k: int, nvar: int = 8, nstmt: int = 40) -> str:
+    """A CasADi-like straight-line function over reused scalars a0..a7 with sin/cos pairs
+    (mf_sincos) among the statements: the kind of code pair_sincos2 rewrites."""
+    out = [f"static int prog{k}(const double** arg, double** res) {{",
+           "  double " + ",".join(f"a{i}" for i in range(nvar)) + ";"]
+    out += [f"  a{i}=arg[0][{i}];" for i in range(nvar)]
+    for _ in range(nstmt):
+        r = rng.random()
+        v = [f"a{i}" for i in rng.choice(nvar, 3, replace=False)]
+        if r < 0.35:
+            out.append(f"  mf_sincos({v[0]},&{v[1]},&{v[2]});")
+        elif r < 0.5:
+            out.append(f"  {v[0]}=arg[0][{int(rng.integers(nvar))}];")
+        else:
+            op = "+-*"[int(rng.integers(3))]
+            out.append(f"  {v[0]}=({v[1]}{op}{v[2]});")
+        if rng.random() < 0.1:   # keep the values moderate
+            out.append(f"  {v[0]}=({v[0]}*1e-3);")
+    out += [f"  res[0][{i}]=a{i};" for i in range(nvar)] + ["  return 0;", "}"]
+    return "\n".join(out)
+
+
+@pytest.mark.skipif(shutil.which("gcc") is None, reason="needs gcc")
+def test_random_programs_give_the_same_bits(tmp_path):
+    """300 random straight-line programs with reused scalars, compiled as generated and as
+    pair_sincos2 rewrites them: the same outputs to the bit on random inputs (and most of
+    them have calls merged, so the rewriting is exercised)."""
+    rng = np.random.default_rng(2)
+    progs = [_random_program(rng, k) for k in range(300)]
+    merged = [pair_sincos2(p).replace(f"prog{k}(", f"merged{k}(") for k, p in enumerate(progs)]
+    assert sum("mf_sincos2(" in m for m in merged) > 150
+    src = "#include \"mf_math.h\"\n" + "\n".join(progs + merged) + "\n"
+    src += "int run(int k, int which, const double *x, double *y) {\n  const double *a[1] = {x};\n"
+    src += "  double *r[1] = {y};\n  switch (which * 1000 + k) {\n"
+    src += "".join(f"  case {k}: return prog{k}(a, r);\n  case {1000 + k}: return merged{k}(a, r);\n"
+                   for k in range(300))
+    src += "  }\n  return 1;\n}\n"
+    lib = _compile(src, tmp_path / "progs.so")
+    dp = ctypes.POINTER(ctypes.c_double)
+    lib.run.argtypes = [ctypes.c_int, ctypes.c_int, dp, dp]
+    for k in range(300):
+        for _ in range(3):
+            x = rng.uniform(-30.0, 30.0, 8)
+            y0, y1 = np.zeros(8), np.zeros(8)
+            assert lib.run(k, 0, x.ctypes.data_as(dp), y0.ctypes.data_as(dp)) == 0
+            assert lib.run(k, 1, x.ctypes.data_as(dp), y1.ctypes.data_as(dp)) == 0
+            assert np.array_equal(y0.view(np.uint64), y1.view(np.uint64)), (k, merged[k])

@@ -276,6 +276,82 @@ def pair_sincos(code: str) -> str:
     return "\n".join(line for k, line in enumerate(lines) if k not in gone)
 
 
+_SINCOS = re.compile(r"^(\s*)mf_sincos\((a\d+),&(a\d+),&(a\d+)\);$")
+_ASSIGN = re.compile(r"^\s*(a\d+)=([^;]*);$")
+
+
+def _statement(line: str):
+    """(defs, uses) of a straight-line statement of CasADi's C that only reads the
+    function's arguments (arg, never written) and its scalars, else None."""
+    mo = _SINCOS.match(line)
+    if mo:
+        return {mo.group(3), mo.group(4)}, {mo.group(2)}
+    mo = _ASSIGN.match(line)
+    if mo and not re.search(r"\b(res|w|iw)\b", mo.group(2)):
+        return {mo.group(1)}, set(_TOKEN.findall(mo.group(2)))
+    return None
+
+
+def pair_sincos2(code: str) -> str:
+    """Consecutive `mf_sincos` calls of pair_sincos's output two by two as one
+    `mf_sincos2` (mf_math.c: the same bits, both reductions side by side): the second
+    call's angle and the statements it needs move up before the first call, where that is
+    exactly equivalent -- straight-line scalar statements between, the moved ones not
+    reading the first call's results, and nothing in between reading or writing what a
+    moved statement or the second call writes, or writing what they read."""
+    lines = code.split("\n")
+    i = 0
+    while i < len(lines):
+        first = _SINCOS.match(lines[i])
+        if not first:
+            i += 1
+            continue
+        j, stmts = i + 1, {}
+        while j < len(lines) and not _SINCOS.match(lines[j]):
+            st = _statement(lines[j])
+            if st is None:
+                break
+            stmts[j] = st
+            j += 1
+        if j >= len(lines) or not _SINCOS.match(lines[j]):
+            i = j if j > i else i + 1
+            continue
+        defs1, uses1 = {first.group(3), first.group(4)}, {first.group(2)}
+        defs2, uses2 = _statement(lines[j])
+        need, moved = set(uses2), []
+        for k in range(j - 1, i, -1):      # the backward slice of the second angle
+            d, u = stmts[k]
+            if d & need:
+                moved.append(k)
+                need = (need - d) | u
+        moved.reverse()
+        ok = not (need & defs1)            # the second angle needs the first call
+        stay = [k for k in range(i + 1, j) if k not in moved]
+        for k in moved:
+            d, u = stmts[k]
+            # the first call and the statements staying before k must not read or write
+            # what k writes, nor write what it reads
+            for dm, um in [(defs1, uses1)] + [stmts[m] for m in stay if m < k]:
+                if d & (dm | um) or u & dm:
+                    ok = False
+        for m in stay:                     # the second call now runs before them
+            dm, um = stmts[m]
+            if defs2 & (dm | um) or uses2 & dm:
+                ok = False
+        if not ok:
+            i = j
+            continue
+        ind = first.group(1)
+        b = _SINCOS.match(lines[j])
+        block = [lines[k] for k in moved] + [
+            f"{ind}mf_sincos2({first.group(2)},{b.group(2)},&{first.group(3)},"
+            f"&{first.group(4)},&{b.group(3)},&{b.group(4)});"]
+        rest = [lines[k] for k in stay]
+        lines[i:j + 1] = block + rest
+        i += len(block) + len(rest)
+    return "\n".join(lines)
+
+
 def _model_c(m: ExplicitModel, identifier: str, rows: list[VariableEntry], guid: str,
              time_row: bool = False) -> str:
     """model.c; with time_row (FMI 3) the variable table ends with the independent
@@ -297,7 +373,7 @@ def _model_c(m: ExplicitModel, identifier: str, rows: list[VariableEntry], guid:
     # CasADi declares its functions extern; keep them private to this shared library.
     for f in funcs + ([f_targ] if f_targ else []):
         cas = cas.replace(f"CASADI_SYMBOL_EXPORT int {f.name()}(", f"static int {f.name()}(")
-    cas = pair_sincos(deterministic_math(cas)[0])
+    cas = pair_sincos2(pair_sincos(deterministic_math(cas)[0]))
     sig = "const double *p, double t, const double *x, const double *u, "
     if f_evald:
         eval_c = _wrapper(f_evald, "mf_eval", sig + "double *xdot, double *y, double *w",

@@ -28,6 +28,12 @@ typedef double (*fn2)(double, double);
 /* the two results of mf_sincos, as one-argument functions (must be mf_sin's and mf_cos's bits) */
 static double sincos_sin(double x) { double s, c; mf_sincos(x, &s, &c); return s; }
 static double sincos_cos(double x) { double s, c; mf_sincos(x, &s, &c); return c; }
+/* the four results of mf_sincos2 with x in either lane beside a phase-like 1.25 (both
+   lanes on the branch-free path when x is in 2^-26 .. 2^30, else each on mf_sincos's) */
+static double sincos2_sin0(double x) { double s, c, t, d; mf_sincos2(x, 1.25, &s, &c, &t, &d); return s; }
+static double sincos2_cos0(double x) { double s, c, t, d; mf_sincos2(x, 1.25, &s, &c, &t, &d); return c; }
+static double sincos2_sin1(double x) { double s, c, t, d; mf_sincos2(1.25, x, &s, &c, &t, &d); return t; }
+static double sincos2_cos1(double x) { double s, c, t, d; mf_sincos2(1.25, x, &s, &c, &t, &d); return d; }
 
 static const struct {
     const char *name;
@@ -56,6 +62,10 @@ static const struct {
     {"cbrt", mf_cbrt, 0, cbrt, 0, -1e3, 1e3},
     {"sincos.sin", sincos_sin, 0, sin, 0, -10.0, 10.0},
     {"sincos.cos", sincos_cos, 0, cos, 0, -10.0, 10.0},
+    {"sincos2.sin0", sincos2_sin0, 0, sin, 0, -10.0, 10.0},
+    {"sincos2.cos0", sincos2_cos0, 0, cos, 0, -10.0, 10.0},
+    {"sincos2.sin1", sincos2_sin1, 0, sin, 0, -10.0, 10.0},
+    {"sincos2.cos1", sincos2_cos1, 0, cos, 0, -10.0, 10.0},
 };
 #define NFUNCS ((int)(sizeof FUNCS / sizeof FUNCS[0]))
 

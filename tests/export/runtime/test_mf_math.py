@@ -39,8 +39,10 @@ STRICT = ["-Wall", "-Wextra", "-pedantic", "-Werror"]
 FUNCS = {"sin": 1, "cos": 1, "tan": 1, "asin": 1, "acos": 1, "atan": 1, "atan2": 2,
          "sinh": 1, "cosh": 1, "tanh": 1, "exp": 1, "expm1": 1, "log": 1, "log1p": 1,
          "log10": 1, "pow": 2, "cbrt": 1}
-# mf_sincos's two results (mathcheck.c), which must be the bits of these functions
-PAIRED = {"sincos.sin": "sin", "sincos.cos": "cos"}
+# mf_sincos's two and mf_sincos2's four results (mathcheck.c), which must be the bits of
+# these functions
+PAIRED = {"sincos.sin": "sin", "sincos.cos": "cos", "sincos2.sin0": "sin",
+          "sincos2.cos0": "cos", "sincos2.sin1": "sin", "sincos2.cos1": "cos"}
 # the contract (README): within 1 ulp everywhere; what the code measures today:
 CONTRACT_ULP = 1.0
 MEASURED_ULP = 0.52
@@ -435,7 +437,8 @@ def test_nan_propagation(lib):
 
 def test_sincos_is_sin_and_cos(lib, mp):
     """mf_sincos (the generated code's sin/cos pairs of one angle, codegen.pair_sincos)
-    gives exactly mf_sin's and mf_cos's bits: pairing never changes a result."""
+    and mf_sincos2 (two such pairs at once, codegen.pair_sincos2) give exactly mf_sin's
+    and mf_cos's bits: pairing never changes a result."""
     rng = np.random.default_rng(11)
     x = np.concatenate([unary_args("sin", mp), unary_args("cos", mp),
                         rng.uniform(-1e6, 1e6, 20000), _logu(rng, 1e-310, 1e308, 20000),
@@ -494,13 +497,13 @@ def test_constants_are_mpmath_values(mp):
             "INV_LN10_HI": dd(1 / mp.log(10))[:1], "INV_LN10_LO": dd(1 / mp.log(10))[1:],
             "TWO_OVER_PI": [rn(2 / mp.pi)],
             "PI_HI": dd(mp.pi)[:1], "PI_LO": dd(mp.pi)[1:], "PI3O4_HI": [rn(3 * mp.pi / 4)],
-            "SIXTH_HI": dd(mp.mpf(1) / 6)[:1], "SIXTH_LO": dd(mp.mpf(1) / 6)[1:],
-            "D24_HI": dd(mp.mpf(1) / 24)[:1], "D24_LO": dd(mp.mpf(1) / 24)[1:],
             "CBRT2": [rn(mp.cbrt(2))], "CBRT4": [rn(mp.cbrt(4))],
             "EXP_C": [rn(1 / fac(i)) for i in range(2, 8)],
             "LOG1P_C": [rn(mp.mpf((-1) ** i) / (i + 3)) for i in range(7)],
-            "SIN_C": [rn(mp.mpf(-1) ** i / fac(2 * i + 5)) for i in range(7)],
-            "COS_C": [rn(mp.mpf(-1) ** i / fac(2 * i + 6)) for i in range(7)],
+            "SINCOS_S": [rn(mp.mpf(-1) ** (i + 1) / fac(2 * i + 3)) for i in range(3)],
+            "SINCOS_C": [rn(mp.mpf(-1) ** i / fac(2 * i + 2)) for i in range(4)],
+            "SINCOS_T": sum((dd(mp.sin(mp.mpf(j) / 64)) + dd(mp.cos(mp.mpf(j) / 64))
+                             for j in range(51)), []),
             "SINH_C": [rn(1 / fac(2 * i + 3)) for i in range(6)],
             "EXP_T": sum((dd(mp.mpf(2) ** (mp.mpf(j) / 128)) for j in range(128)), []),
         }

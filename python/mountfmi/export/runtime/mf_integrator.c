@@ -5,14 +5,60 @@
  * dynamics and an embedded pair gives cheap, reliable error control without a linear
  * solver.  Step-size control follows Hairer/Norsett/Wanner (DOPRI5) with Lund
  * stabilization, Hairer's starting-step estimate, FSAL, and the step size carried over
- * between communication steps.  The controller's powers are mf_pow (mf_math.c), not
- * libm's pow, whose last bit differs between platforms and would change the steps taken.
+ * between communication steps.  The controller's powers are ctrl_log and ctrl_exp
+ * (below), not libm's, whose last bit differs between platforms and would change the
+ * steps taken.
  */
 #include <math.h>
+#include <stdint.h>
 #include <string.h>
 
 #include "mf_math.h"
 #include "mf_runtime.h"
+
+/* ln x and e^p for the step-size factors err^-a facold^b = e^(b ln facold - a ln err):
+   one of each a step instead of mf_pow twice, which cost four times as much and sit on
+   the step's critical path; relative error < 2e-7 (a step-size factor needs no more); the
+   same bits everywhere like mf_math (basic operations and bit copies only).
+   ln: x = 2^e m, m in [1/sqrt 2, sqrt 2), ln m = 2 atanh t, t = (m - 1)/(m + 1), to t^7,
+   x clamped to [2^-1000, 2^1000] (err may be 0: an exact step);
+   exp: e^p = 2^k e^r, |r| <= ln2/2, Taylor to r^6, p clamped to [-600, 600];
+   both polynomials by Estrin's scheme (shorter dependency chains than Horner's). */
+static const double CTRL_LN2 = 0x1.62e42fefa39efp-1;
+static const double CTRL_SHIFT = 0x1.8p52;
+
+static double ctrl_log(double x) {
+    uint64_t u;
+    int e;
+    double m, t, t2;
+    if (!(x >= 0x1p-1000)) x = 0x1p-1000;
+    if (x > 0x1p1000) x = 0x1p1000;
+    memcpy(&u, &x, sizeof u);
+    e = (int)((u >> 52) & 0x7ff) - 1023;
+    u = (u & 0x000fffffffffffffu) | 0x3ff0000000000000u;
+    memcpy(&m, &u, sizeof m);
+    if (m > 0x1.6a09e667f3bcdp+0) { m *= 0.5; e++; }
+    t = (m - 1.0) / (m + 1.0);
+    t2 = t * t;
+    return (double)e * CTRL_LN2 +
+           2.0 * t * ((1.0 + t2 * (1.0 / 3)) + (t2 * t2) * (1.0 / 5 + t2 * (1.0 / 7)));
+}
+
+static double ctrl_exp(double p) {
+    uint64_t u;
+    double kd, r, r2, two_k;
+    if (p < -600.0) p = -600.0;
+    if (p > 600.0) p = 600.0;
+    kd = p * 0x1.71547652b82fep+0 + CTRL_SHIFT; /* round(p / ln2) in the low bits */
+    memcpy(&u, &kd, sizeof u);
+    kd -= CTRL_SHIFT;
+    r = p - kd * CTRL_LN2;
+    r2 = r * r;
+    u = (uint64_t)((int64_t)(int32_t)(uint32_t)u + 1023) << 52; /* 2^k, |k| <= 866 */
+    memcpy(&two_k, &u, sizeof two_k);
+    return two_k * (((1.0 + r) + r2 * (1.0 / 2 + r * (1.0 / 6))) +
+                    (r2 * r2) * ((1.0 / 24 + r * (1.0 / 120)) + r2 * (1.0 / 720)));
+}
 
 /* Dormand-Prince 5(4) tableau */
 static const double c2 = 1.0 / 5, c3 = 3.0 / 10, c4 = 4.0 / 5, c5 = 8.0 / 9;
@@ -105,7 +151,7 @@ static mf_status integrate(mf_instance *inst, const char *fn, double t0, double 
     const int nx = m->nx;
     const double rtol = inst->dyn.rtol, atol = rtol * MF_ATOL_SCALE;
     double *w = mf_work_integrator(inst);
-    double tau = 0.0, h, facold = 1e-4, carry;
+    double tau = 0.0, h, lfacold = ctrl_log(1e-4), carry;
     int i, j, reject = 0, nsteps = 0, nfail = 0, eval_rejected = 0;
     rk_ctx c;
 
@@ -139,7 +185,7 @@ static mf_status integrate(mf_instance *inst, const char *fn, double t0, double 
     while (tau < H) {
         const double t = t0 + tau;
         const double hmin = MF_HMIN_REL * (fabs(t) > 1.0 ? fabs(t) : 1.0);
-        double hh = h, tend, err, fac11, hnew;
+        double hh = h, tend, err, lerr, hnew;
         double *x = inst->x, **k = c.k;
         int last = 0, failed;
 
@@ -220,14 +266,14 @@ static mf_status integrate(mf_instance *inst, const char *fn, double t0, double 
         err = sqrt(err / nx);
         if (!isfinite(err)) err = 1e10;   /* treat like a huge error: shrink */
 
-        fac11 = mf_pow(err, 0.2 - BETA * 0.75);
-        if (err <= 1.0) {
-            double fac = fac11 / mf_pow(facold, BETA) / SAFE;
+        lerr = ctrl_log(err);
+        if (err <= 1.0) {   /* err^(0.2 - 0.75 BETA) / facold^BETA / SAFE */
+            double fac = ctrl_exp((0.2 - BETA * 0.75) * lerr - BETA * lfacold) / SAFE;
             double *tmp;
             if (fac < 1.0 / FAC_MAX) fac = 1.0 / FAC_MAX;
             if (fac > 1.0 / FAC_MIN) fac = 1.0 / FAC_MIN;
             hnew = hh / fac;
-            facold = err > 1e-4 ? err : 1e-4;
+            lfacold = err > 1e-4 ? lerr : ctrl_log(1e-4);
             if (reject && hnew > hh) hnew = hh;   /* no growth right after a rejection */
             reject = 0;
             memcpy(x, c.yn, (size_t)nx * sizeof(double));
@@ -240,7 +286,7 @@ static mf_status integrate(mf_instance *inst, const char *fn, double t0, double 
             carry = (last && hh < h && h > hnew) ? h : hnew;
             h = hnew;
         } else {
-            double fac = fac11 / SAFE;
+            double fac = ctrl_exp((0.2 - BETA * 0.75) * lerr) / SAFE;
             if (fac > 1.0 / FAC_MIN) fac = 1.0 / FAC_MIN;
             hnew = hh / fac;
             reject = 1;

@@ -29,7 +29,9 @@
  *   - sin/cos/tan: x = n pi/2 + r, |r| <= pi/4, r in dd.  Below 2^30 Cody-Waite with
  *     pi/2 in three 53-bit pieces and exact products; from 2^30 up a Payne-Hanek
  *     reduction with 1216 bits of 2/pi in integer arithmetic, so the result is as
- *     accurate for every finite x.  Taylor kernels with the leading terms in dd.
+ *     accurate for every finite x.  Kernels: r = c + d with c = j/64 (a dd table of sin c
+ *     and cos c), |d| <= 1/128, the addition formulas with two exact products and short
+ *     Taylor polynomials of d; one kernel gives both sin r and cos r.
  *   - atan: v in [0, 1] (1/x above 1, y/x for atan2, in dd), atan(c + h) by its Taylor
  *     series at the nearest c = j/32, |h| <= 0.0162 (tabulated, a0 and a1 in dd).
  *   - asin/acos: the same with asin's Taylor series for |x| <= 1/2, above it
@@ -110,6 +112,14 @@ MF_INLINE int is_neg(double x) { return (d2bits(x) & MF_SIGN) != 0; }  /* sign b
 MF_INLINE double quiet(double x) { return bits2d(d2bits(x) | MF_QUIET); }
 MF_INLINE double nan_result(void) { return bits2d(0x7ff8000000000000u); }
 MF_INLINE double inf_result(void) { return bits2d(MF_EXPBITS); }
+/* branch-free sign flips and selections by bit masks (trig's quadrant logic: a branch on
+   the quadrant or a sign mispredicts half the time); mask is 0 or all ones */
+MF_INLINE uint64_t mask_of(int cond) { return (uint64_t)0 - (uint64_t)(cond != 0); }
+MF_INLINE double flip_if(double x, uint64_t mask) { return bits2d(d2bits(x) ^ (mask & MF_SIGN)); }
+MF_INLINE double pick(uint64_t mask, double a, double b) /* mask ? a : b */
+{
+    return bits2d((d2bits(a) & mask) | (d2bits(b) & ~mask));
+}
 
 /* 2^k for -1022 <= k <= 1023 */
 MF_INLINE double pow2i(int k) { return bits2d((uint64_t)(k + 1023) << 52); }
@@ -613,10 +623,6 @@ static const double PIO2_2 = 0x1.1a62633145c07p-54;
 static const double PIO2_3 = -0x1.f1976b7ed8fbcp-110;
 static const double PI_HI = 0x1.921fb54442d18p+1;
 static const double PI_LO = 0x1.1a62633145c07p-53;
-static const double SIXTH_HI = 0x1.5555555555555p-3;
-static const double SIXTH_LO = 0x1.5555555555555p-57;
-static const double D24_HI = 0x1.5555555555555p-5;
-static const double D24_LO = 0x1.5555555555555p-59;
 /* 64 zero bits, then the first 1216 fraction bits of 2/pi (0.101000101111...) */
 static const uint32_t TWO_OVER_PI_BITS[40] = {
     0x00000000u, 0x00000000u, 0xa2f9836eu, 0x4e441529u, 0xfc2757d1u, 0xf534ddc0u,
@@ -746,18 +752,64 @@ static const double LOG1P_C[7] = {
     -0x1.5555555555555p-3, 0x1.2492492492492p-3, -0x1.0000000000000p-3,
     0x1.c71c71c71c71cp-4,
 };
-/* (-1)^i/(2i+5)!, i = 0..6: sin(r) = r - r^3/6 + r^5 (c0 + c1 r^2 + ...) */
-static const double SIN_C[7] = {
-    0x1.1111111111111p-7, -0x1.a01a01a01a01ap-13, 0x1.71de3a556c734p-19,
-    -0x1.ae64567f544e4p-26, 0x1.6124613a86d09p-33, -0x1.ae7f3e733b81fp-41,
-    0x1.952c77030ad4ap-49,
+/* sin(j/64), cos(j/64) in dd, j = 0..50 (|r| <= pi/4 + 1e-16 < 50.5/64) */
+static const double SINCOS_T[51][4] = {
+    {0x0.0p+0, 0x0.0p+0, 0x1.0000000000000p+0, 0x0.0p+0},
+    {0x1.fffaaaaeeeed5p-7, -0x1.2ab639a9f0776p-63, 0x1.fff000155549fp-1, 0x1.28a28a03a5ef3p-55},
+    {0x1.ffeaaaeeee86fp-6, -0x1.cd406fb224ae2p-60, 0x1.ffc00155527d3p-1, -0x1.3b54492d89b5bp-55},
+    {0x1.7fdc01032fba9p-5, -0x1.599bdf46e997ap-59, 0x1.ff7006bfdf99fp-1, -0x1.8b3b560648d5fp-56},
+    {0x1.ffaaaeeed4edbp-5, -0x1.2d16d32684b69p-59, 0x1.ff0015549f4d3p-1, 0x1.328387b99426fp-55},
+    {0x1.3facb12d1755bp-4, -0x1.921915299468bp-58, 0x1.fe7034129ef6fp-1, -0x1.cbf4337c96f97p-57},
+    {0x1.7f701032550e4p-4, 0x1.afc2d1800501ap-60, 0x1.fdc06bf7e6b9bp-1, 0x1.31902b535f8dbp-55},
+    {0x1.bf1b78568391dp-4, 0x1.e91841dea4cc8p-58, 0x1.fcf0c800e99b1p-1, 0x1.ea3d786d186acp-57},
+    {0x1.feaaeee86ee36p-4, -0x1.afcb2bcc6f03bp-59, 0x1.fc015527d5bd3p-1, 0x1.b68f35094efb8p-55},
+    {0x1.1f0d3d7afceafp-3, -0x1.6ef95099769a5p-57, 0x1.faf22263c4bd3p-1, -0x1.52ace133a2769p-58},
+    {0x1.3eb312c5d66cbp-3, 0x1.47d666b66cb91p-57, 0x1.f9c340a7cc428p-1, 0x1.c5b6b063b7462p-55},
+    {0x1.5e44fcfa126f3p-3, -0x1.6f443063f89b6p-57, 0x1.f874c2e1eecf6p-1, -0x1.c6514e1332b16p-55},
+    {0x1.7dc102fbaf2b5p-3, 0x1.5ab50e23c97c3p-59, 0x1.f706bdf9ece1cp-1, -0x1.698c80c36dcb4p-55},
+    {0x1.9d252d0cec312p-3, 0x1.9c43d80b1137dp-58, 0x1.f57948cff6797p-1, 0x1.e3a0d3e03b1d4p-57},
+    {0x1.bc6f84edc6199p-3, 0x1.9c1a56a7b0cabp-57, 0x1.f3cc7c3b3d16ep-1, -0x1.21a3ad28a3494p-57},
+    {0x1.db9e15fb5a5d0p-3, -0x1.32e20d6cc6fc2p-57, 0x1.f20073086649fp-1, 0x1.b940416c1984bp-56},
+    {0x1.faaeed4f31577p-3, -0x1.15d88508e32b8p-57, 0x1.f01549f7deea1p-1, 0x1.d3c1e99e5cafdp-55},
+    {0x1.0cd00cef36436p-2, -0x1.9fb0a0c93e2b4p-56, 0x1.ee0b1fbc0f11cp-1, -0x1.bfd2380bbc3b1p-59},
+    {0x1.1c37d64c6b876p-2, 0x1.46076fe0dcff4p-56, 0x1.ebe214f76efa8p-1, -0x1.02f9f12ba543ep-55},
+    {0x1.2b8ddc43eb49fp-2, 0x1.1553899f2d807p-57, 0x1.e99a4c3a7cd83p-1, -0x1.2264b1bc53ce8p-55},
+    {0x1.3ad129769d3d8p-2, 0x1.03d550487839ap-63, 0x1.e733ea0193d40p-1, -0x1.6428b3546ce13p-55},
+    {0x1.4a00c9b0f3d20p-2, 0x1.823ba6bb08eadp-56, 0x1.e4af14b2a449cp-1, -0x1.68ca02e8a6833p-55},
+    {0x1.591bc9fa2f597p-2, 0x1.7c74bac3fe0cbp-57, 0x1.e20bf49acd6c1p-1, -0x1.660aec7ef636bp-58},
+    {0x1.682138a38d7f7p-2, -0x1.d889202444aadp-56, 0x1.df4ab3ebd875ep-1, -0x1.e2d8a7e6736c4p-55},
+    {0x1.7710255764214p-2, -0x1.6ead7314bb6cep-57, 0x1.dc6b7eb995912p-1, 0x1.4b364776dcd35p-58},
+    {0x1.85e7a12826949p-2, 0x1.8a40e9b5face0p-56, 0x1.d96e82f71a9dcp-1, 0x1.ff61bd5d2039dp-55},
+    {0x1.94a6be9f546c5p-2, -0x1.69ce13e683f58p-56, 0x1.d653f073e4040p-1, -0x1.76236434bec37p-55},
+    {0x1.a34c91cc50ccap-2, -0x1.a310e3b50cecdp-58, 0x1.d31bf8d8d7c06p-1, 0x1.e60dd3089cbddp-56},
+    {0x1.b1d8305321617p-2, -0x1.ae242cb99f519p-56, 0x1.cfc6cfa52ad9fp-1, 0x1.8b5b5508f2a0dp-55},
+    {0x1.c048b17b140a3p-2, 0x1.19fe6757e9fa7p-57, 0x1.cc54aa2b2972ep-1, 0x1.4ee162ba83a98p-57},
+    {0x1.ce9d2e3d4a51fp-2, -0x1.2fc8a12dae298p-57, 0x1.c8c5bf8ce1a84p-1, 0x1.ab3d1a1590123p-56},
+    {0x1.dcd4c15329c9ap-2, 0x1.0d4c6e171fd9ap-56, 0x1.c51a48b8b175ep-1, -0x1.1bbb43b9aa880p-57},
+    {0x1.eaee8744b05f0p-2, -0x1.789b43c9b027dp-58, 0x1.c1528065b7d50p-1, -0x1.892111312e828p-55},
+    {0x1.f8e99e76abc97p-2, 0x1.9d950af2d00a3p-58, 0x1.bd6ea310294f5p-1, 0x1.31bbcc88c109dp-56},
+    {0x1.0362939c69955p-1, -0x1.2d8cd78397b01p-55, 0x1.b96eeef58840ep-1, 0x1.45a3cc78fade0p-58},
+    {0x1.0a4021e9e1001p-1, -0x1.6f643a13914f6p-55, 0x1.b553a410c104ep-1, 0x1.8ff7947027a15p-58},
+    {0x1.110d0c4b69c3bp-1, 0x1.d918998809981p-55, 0x1.b11d04162a4c6p-1, 0x1.1dd561efbc0c2p-56},
+    {0x1.17c8e5f2eedb0p-1, 0x1.35e57102e2488p-57, 0x1.accb526f69de5p-1, 0x1.8fb6a8dd6b6ccp-55},
+    {0x1.1e7343236574cp-1, 0x1.22a3fa4f41d5ap-56, 0x1.a85ed4373e02dp-1, 0x1.9be06385ec792p-57},
+    {0x1.250bb93788bbbp-1, 0x1.ea3d02457bccep-56, 0x1.a3d7d0352bdcfp-1, -0x1.68dbaeca19669p-55},
+    {0x1.2b91dea88421ep-1, -0x1.fa371db216ab0p-55, 0x1.9f368ed912f85p-1, -0x1.1d200c5791606p-55},
+    {0x1.32054b148bc4fp-1, 0x1.f6b42095a135bp-55, 0x1.9a7b5a36a6514p-1, 0x1.722cfcc9fa7a9p-55},
+    {0x1.386597456282bp-1, -0x1.10fada93b07a8p-56, 0x1.95a67e00cb1fdp-1, -0x1.0befda21f862dp-55},
+    {0x1.3eb25d36cd53ap-1, -0x1.be570e1570fc0p-58, 0x1.90b84784ddaf7p-1, -0x1.0feb10ab93b87p-56},
+    {0x1.44eb381cf386bp-1, -0x1.3ed6c1e6a5505p-55, 0x1.8bb105a5dc900p-1, 0x1.863e03e9474c1p-55},
+    {0x1.4b0fc46aab761p-1, 0x1.0da05738cc59cp-61, 0x1.869108d77a6c6p-1, 0x1.338ffe2bfe9ddp-56},
+    {0x1.511f9fd7b351cp-1, -0x1.5c0e861c48831p-55, 0x1.8158a31916d5dp-1, -0x1.de8b90b8228dep-57},
+    {0x1.571a6966d59b3p-1, 0x1.c843b4d0fb197p-58, 0x1.7c0827f09e54fp-1, -0x1.c73d6d72aee68p-57},
+    {0x1.5cffc16bf8f0dp-1, 0x1.96cb370eb578ap-55, 0x1.769fec655211fp-1, -0x1.827d5cf8c68c5p-57},
+    {0x1.62cf49921ac79p-1, -0x1.edd9855b6241ap-55, 0x1.712046fa77678p-1, 0x1.425b0a5029c81p-55},
+    {0x1.6888a4e134b2fp-1, -0x1.6b7d37644d5e6p-55, 0x1.6b898fa9efb5dp-1, 0x1.15ac786ccf4b2p-56},
 };
-/* (-1)^i/(2i+6)!, i = 0..6: cos(r) = 1 - r^2/2 + r^4/24 - r^6 (c0 + c1 r^2 + ...) */
-static const double COS_C[7] = {
-    0x1.6c16c16c16c17p-10, -0x1.a01a01a01a01ap-16, 0x1.27e4fb7789f5cp-22,
-    -0x1.1eed8eff8d898p-29, 0x1.93974a8c07c9dp-37, -0x1.ae7f3e733b81fp-45,
-    0x1.6827863b97d97p-53,
-};
+/* -1/3!, 1/5!, -1/7!: sin(d) - d = d^3 (c0 + c1 d^2 + c2 d^4), |d| <= 1/128 */
+static const double SINCOS_S[3] = {-0x1.5555555555555p-3, 0x1.1111111111111p-7, -0x1.a01a01a01a01ap-13};
+/* 1/2!, -1/4!, 1/6!, -1/8!: 1 - cos(d) = d^2 (c0 + c1 d^2 + c2 d^4 + c3 d^6) */
+static const double SINCOS_C[4] = {0x1.0000000000000p-1, -0x1.5555555555555p-5, 0x1.6c16c16c16c17p-10, -0x1.a01a01a01a01ap-16};
 /* 1/(2i+3)!, i = 0..5: sinh(x) = x + x^3 (c0 + c1 x^2 + ...) */
 static const double SINH_C[6] = {
     0x1.5555555555555p-3, 0x1.1111111111111p-7, 0x1.a01a01a01a01ap-13,
@@ -1124,20 +1176,26 @@ MF_INLINE mf_dd trig_div(mf_dd a, mf_dd b)
     return fast_two_sum(q1, rem * ib);
 }
 
+/* ax = n pi/2 + r for 0 <= ax < 2^30: Cody-Waite, pi/2 in three 53-bit pieces, exact
+   products; returns n mod 4, r in dd (|r| <= pi/4 + 1e-16; r = ax for ax < pi/4) */
+MF_INLINE int cody_waite(double ax, mf_dd *r)
+{
+    double fk = (ax * TWO_OVER_PI + SHIFT) - SHIFT;
+    mf_dd p1 = trig_prod(fk, PIO2_1), p2 = trig_prod(fk, PIO2_2), s, t;
+    double s1 = ax - p1.hi; /* exact (Sterbenz) */
+    s = two_sum(s1, -p1.lo);
+    t = two_sum(s.hi, -p2.hi);
+    t.lo += s.lo - (p2.lo + fk * PIO2_3);
+    *r = two_sum(t.hi, t.lo);
+    return (int)((int64_t)fk & 3);
+}
+
 /* ax = n pi/2 + r for pi/4 < ax < inf; returns n mod 4, r in dd (|r| <= pi/4 + 1e-16) */
 static int trig_reduce(double ax, mf_dd *r)
 {
-    if (ax < 0x1p30) { /* Cody-Waite: pi/2 in three 53-bit pieces, exact products */
-        double fk = (ax * TWO_OVER_PI + SHIFT) - SHIFT;
-        mf_dd p1 = trig_prod(fk, PIO2_1), p2 = trig_prod(fk, PIO2_2), s, t;
-        double s1 = ax - p1.hi; /* exact (Sterbenz) */
-        s = two_sum(s1, -p1.lo);
-        t = two_sum(s.hi, -p2.hi);
-        t.lo += s.lo - (p2.lo + fk * PIO2_3);
-        *r = two_sum(t.hi, t.lo);
-        return (int)((int64_t)fk & 3);
-    }
-    return reduce_large(ax, r);
+    if (ax < 0x1p30)
+        return cody_waite(ax, r);
+    return reduce_large(ax, r); /* Payne-Hanek */
 }
 
 /* ax = n pi/2 + r for 0 <= ax < inf (no reduction up to pi/4); returns n mod 4 */
@@ -1150,58 +1208,49 @@ static int quadrant(double ax, mf_dd *r)
     return trig_reduce(ax, r);
 }
 
-/* sin(rh + rl) for |r| <= pi/4 + 1e-16, relative error < 2^-58 */
-static mf_dd sin_kernel(double rh, double rl)
+/* sin and cos of r = rh + rl, |r| <= pi/4 + 1e-16 (|rl| <= ulp(rh)), both in dd with
+   relative error < 2^-60.  r = +-(c + d), c = j/64 the nearest to |rh| (SINCOS_T holds
+   sin c, cos c in dd) and d = dh + dl, |dh| <= 1/128 exact:
+     sin(c + d) = S + C dh + [C (dl + sin d - d) - S (1 - cos d)],
+     cos(c + d) = C - S dh - [S (dl + sin d - d) + C (1 - cos d)],
+   with C dh and S dh exact products and the brackets in double: they are below 2^-14 of
+   the result (j = 0: S = 0, C = 1, the same formulas).  Two exact products instead of the
+   Taylor kernels' seven, and polynomials of degree 7 and 8 in d instead of 17 in r. */
+MF_INLINE void trig_kernel(double rh, double rl, mf_dd *sp, mf_dd *cp)
 {
-    mf_dd z = trig_prod(rh, rh), c, u, s;
-    double zz = z.hi, t5;
-    c = trig_prod(zz, rh); /* r^3 */
-    c.lo += z.lo * rh;
-    u = trig_prod(c.hi, SIXTH_HI); /* r^3/6 */
-    u.lo += c.hi * SIXTH_LO + c.lo * SIXTH_HI;
-    t5 = c.hi * zz *
-         (SIN_C[0] +
-          zz * (SIN_C[1] +
-                zz * (SIN_C[2] + zz * (SIN_C[3] + zz * (SIN_C[4] + zz * (SIN_C[5] + zz * SIN_C[6]))))));
-    s = fast_two_sum(rh, -u.hi);
-    /* + rl cos(rh), cos(rh) ~ 1 - r^2/2 + r^4/24 */
-    s.lo += ((rl * (1.0 - zz * (0.5 - zz * D24_HI))) - u.lo) + t5;
-    return fast_two_sum(s.hi, s.lo);
-}
-
-/* cos(rh + rl) for |r| <= pi/4 + 1e-16, relative error < 2^-58 */
-static mf_dd cos_kernel(double rh, double rl)
-{
-    mf_dd z = trig_prod(rh, rh), w, q, v;
-    double zz = z.hi, t6;
-    w = fast_two_sum(1.0, -0.5 * zz); /* 1 - r^2/2 */
-    q = trig_prod(zz, zz);             /* r^4 */
-    q.lo += 2.0 * zz * z.lo;
-    v = trig_prod(q.hi, D24_HI); /* r^4/24 */
-    v.lo += q.hi * D24_LO + q.lo * D24_HI;
-    t6 = q.hi * zz *
-         (COS_C[0] +
-          zz * (COS_C[1] +
-                zz * (COS_C[2] + zz * (COS_C[3] + zz * (COS_C[4] + zz * (COS_C[5] + zz * COS_C[6]))))));
-    /* - rl sin(rh), sin(rh) ~ rh (1 - r^2/6) */
-    w = dd_make(w.hi, w.lo - 0.5 * z.lo - rl * (rh - rh * zz * SIXTH_HI));
-    q = fast_two_sum(w.hi, v.hi);
-    q.lo += ((w.lo + v.lo) - t6);
-    return fast_two_sum(q.hi, q.lo);
+    uint64_t neg = mask_of(is_neg(rh));
+    double dh = absd(rh), dl = flip_if(rl, neg), z, z2, ps, pc;
+    int j = (int)(dh * 64.0 + 0.5);
+    const double *t = SINCOS_T[j];
+    mf_dd p, q, s, c;
+    dh -= (double)j * 0x1p-6; /* exact (Sterbenz: |rh| and j/64 within a factor 2) */
+    z = dh * dh;
+    z2 = z * z; /* Estrin's scheme: the polynomials are the critical path */
+    ps = dh * z * ((SINCOS_S[0] + z * SINCOS_S[1]) + z2 * SINCOS_S[2]) + dl;
+    pc = z * ((SINCOS_C[0] + z * SINCOS_C[1]) + z2 * (SINCOS_C[2] + z * SINCOS_C[3])) + dl * dh;
+    p = trig_prod(t[2], dh); /* C dh */
+    q = trig_prod(t[0], dh); /* S dh */
+    s = fast_two_sum(t[0], p.hi); /* |S| >= |C dh| or S = 0 */
+    s.lo += p.lo + (((t[1] + t[3] * dh) + t[2] * ps) - t[0] * pc);
+    c = fast_two_sum(t[2], -q.hi);
+    c.lo += ((t[3] - t[1] * dh) - t[0] * ps) - (t[2] * pc + q.lo);
+    s = fast_two_sum(s.hi, s.lo);
+    *sp = dd_make(flip_if(s.hi, neg), flip_if(s.lo, neg));
+    *cp = fast_two_sum(c.hi, c.lo);
 }
 
 MF_MATH_INTERNAL double mf_sin(double x)
 {
     double ax = absd(x), res;
-    mf_dd r, s;
+    mf_dd r, s, c;
     int n;
     if (!(ax < inf_result()))
         return is_nan(x) ? quiet(x) : nan_result();
     if (ax < 0x1p-26) /* +-0, subnormals: x - x^3/6 rounds to x */
         return x;
     n = quadrant(ax, &r);
-    s = (n & 1) ? cos_kernel(r.hi, r.lo) : sin_kernel(r.hi, r.lo);
-    res = dd_round(s);
+    trig_kernel(r.hi, r.lo, &s, &c);
+    res = dd_round((n & 1) ? c : s);
     if (n & 2)
         res = -res;
     return is_neg(x) ? -res : res;
@@ -1210,25 +1259,38 @@ MF_MATH_INTERNAL double mf_sin(double x)
 MF_MATH_INTERNAL double mf_cos(double x)
 {
     double ax = absd(x), res;
-    mf_dd r, s;
+    mf_dd r, s, c;
     int n;
     if (!(ax < inf_result()))
         return is_nan(x) ? quiet(x) : nan_result();
     if (ax < 0x1p-27) /* 1 - x^2/2 rounds to 1 */
         return 1.0;
     n = quadrant(ax, &r);
-    s = (n & 1) ? sin_kernel(r.hi, r.lo) : cos_kernel(r.hi, r.lo);
-    res = dd_round(s);
+    trig_kernel(r.hi, r.lo, &s, &c);
+    res = dd_round((n & 1) ? s : c);
     return (n == 1 || n == 2) ? -res : res;
 }
 
 /* sin(x) and cos(x) from one argument reduction: the same bits as mf_sin(x), mf_cos(x)
    (the same reduction and kernels), for the generated code's sin/cos pairs of one angle
    (codegen.pair_sincos), which line-spectrum sources have for every line. */
+/* sin x and cos x from n and r of x = +-(n pi/2 + r) */
+MF_INLINE void sincos_finish(double x, int n, mf_dd r, double *sp, double *cp)
+{
+    mf_dd s, c;
+    uint64_t odd = mask_of(n & 1);
+    double ds, dc;
+    trig_kernel(r.hi, r.lo, &s, &c);
+    ds = dd_round(s);
+    dc = dd_round(c);
+    *sp = flip_if(pick(odd, dc, ds), mask_of(n & 2) ^ mask_of(is_neg(x)));
+    *cp = flip_if(pick(odd, ds, dc), mask_of(n == 1 || n == 2));
+}
+
 MF_MATH_INTERNAL void mf_sincos(double x, double *sp, double *cp)
 {
-    double ax = absd(x), rs, rc;
-    mf_dd r, s, c;
+    double ax = absd(x);
+    mf_dd r;
     int n;
     if (!(ax < inf_result())) {
         *sp = *cp = is_nan(x) ? quiet(x) : nan_result();
@@ -1240,14 +1302,30 @@ MF_MATH_INTERNAL void mf_sincos(double x, double *sp, double *cp)
         return;
     }
     n = quadrant(ax, &r);
-    s = sin_kernel(r.hi, r.lo);
-    c = cos_kernel(r.hi, r.lo);
-    rs = dd_round((n & 1) ? c : s);
-    rc = dd_round((n & 1) ? s : c);
-    if (n & 2)
-        rs = -rs;
-    *sp = is_neg(x) ? -rs : rs;
-    *cp = (n == 1 || n == 2) ? -rc : rc;
+    sincos_finish(x, n, r, sp, cp);
+}
+
+/* Two mf_sincos at once, the same bits: the generated code's independent sin/cos pairs
+   two by two (codegen.pair_sincos2; a line-spectrum source has one per line).  For
+   2^-26 <= |x| < 2^30 (every line's phase) both go through one branch-free block, whose
+   two dependency chains the processor runs side by side: the reduction and kernel are
+   latency-bound, so a pair costs little more than one (Cody-Waite gives r = ax and n = 0
+   below pi/4, as quadrant() does without it). */
+MF_MATH_INTERNAL void mf_sincos2(double x0, double x1, double *s0, double *c0, double *s1,
+                                 double *c1)
+{
+    double a0 = absd(x0), a1 = absd(x1);
+    mf_dd r0, r1;
+    int n0, n1;
+    if (!(a0 >= 0x1p-26 && a0 < 0x1p30 && a1 >= 0x1p-26 && a1 < 0x1p30)) {
+        mf_sincos(x0, s0, c0);
+        mf_sincos(x1, s1, c1);
+        return;
+    }
+    n0 = cody_waite(a0, &r0);
+    n1 = cody_waite(a1, &r1);
+    sincos_finish(x0, n0, r0, s0, c0);
+    sincos_finish(x1, n1, r1, s1, c1);
 }
 
 MF_MATH_INTERNAL double mf_tan(double x)
@@ -1260,8 +1338,7 @@ MF_MATH_INTERNAL double mf_tan(double x)
     if (ax < 0x1p-27) /* x + x^3/3 rounds to x */
         return x;
     n = quadrant(ax, &r);
-    s = sin_kernel(r.hi, r.lo);
-    c = cos_kernel(r.hi, r.lo);
+    trig_kernel(r.hi, r.lo, &s, &c);
     res = (n & 1) ? -dd_round(trig_div(c, s)) : dd_round(trig_div(s, c));
     return is_neg(x) ? -res : res;
 }

@@ -29,6 +29,8 @@ extern "C" {
 MF_MATH_INTERNAL double mf_sin(double x);
 MF_MATH_INTERNAL double mf_cos(double x);
 MF_MATH_INTERNAL void mf_sincos(double x, double *s, double *c);  /* both, one reduction */
+MF_MATH_INTERNAL void mf_sincos2(double x0, double x1, double *s0, double *c0, double *s1,
+                                 double *c1);                      /* two mf_sincos */
 MF_MATH_INTERNAL double mf_tan(double x);
 MF_MATH_INTERNAL double mf_asin(double x);
 MF_MATH_INTERNAL double mf_acos(double x);

@@ -5,6 +5,7 @@
  */
 #include <float.h>
 #include <math.h>
+#include <stdint.h>
 #include <string.h>
 
 #include "mf_math.h"
@@ -40,11 +41,18 @@ const char *mf_name_of(const mf_instance *inst, mf_kind kind, int index) {
     return "(unnamed)";
 }
 
+/* No NaN or infinity in a[0..n): no element with all exponent bits set.  Integer
+   operations without a branch per element (an exponent of 0x7ff carries into the sign
+   bit), which the compiler vectorizes: the check runs after every evaluation, on every
+   output and local (a line-spectrum source has a hundred). */
 static int all_finite(const double *a, int n) {
+    uint64_t bad = 0, u;
     int i;
-    for (i = 0; i < n; i++)
-        if (!isfinite(a[i])) return 0;
-    return 1;
+    for (i = 0; i < n; i++) {
+        memcpy(&u, &a[i], sizeof u);
+        bad |= (u & 0x7ff0000000000000u) + 0x0010000000000000u;
+    }
+    return (bad >> 63) == 0;
 }
 
 void mf_invalidate(mf_instance *inst) {
