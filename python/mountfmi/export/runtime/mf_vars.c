@@ -103,6 +103,12 @@ static mf_status ensure_x(mf_instance *inst, const char *fn) {
     return MF_OK;
 }
 
+/* the check of every evaluation's results: xdot, the outputs and the locals finite */
+static int values_finite(const mf_instance *inst) {
+    const mf_model *m = inst->model;
+    return all_finite(inst->xdot, m->nx) && all_finite(inst->y, m->ny) && all_finite(inst->w, m->nw);
+}
+
 mf_status mf_update_values(mf_instance *inst, const char *fn) {
     const mf_model *m = inst->model;
     if (inst->values_valid) return MF_OK;
@@ -114,7 +120,7 @@ mf_status mf_update_values(mf_instance *inst, const char *fn) {
                       : m->eval(inst->p, inst->dyn.time, inst->x, inst->u, inst->xdot, inst->y,
                                 inst->w)) != 0)
         return eval_failed(inst, fn, "eval() returned an error", inst->dyn.time);
-    if (!all_finite(inst->xdot, m->nx) || !all_finite(inst->y, m->ny) || !all_finite(inst->w, m->nw))
+    if (!values_finite(inst))
         return eval_failed(inst, fn, "non-finite result", inst->dyn.time);
     inst->values_valid = 1;
     return MF_OK;
@@ -125,8 +131,7 @@ mf_status mf_update_values(mf_instance *inst, const char *fn) {
    the checks mf_update_values makes; a non-finite result is evaluated again there, which
    reports it. */
 mf_status mf_adopt_values(mf_instance *inst, const char *fn) {
-    const mf_model *m = inst->model;
-    if (!all_finite(inst->xdot, m->nx) || !all_finite(inst->y, m->ny) || !all_finite(inst->w, m->nw))
+    if (!values_finite(inst))
         return mf_update_values(inst, fn);
     inst->values_valid = 1;
     return MF_OK;
