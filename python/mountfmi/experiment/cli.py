@@ -39,8 +39,14 @@ def register_cli(subparsers) -> None:
                         "Example: --assembly stitched")
     p.add_argument("--method", default="multisine", choices=METHODS, metavar="|".join(METHODS),
                    help="how T is estimated: linearize (exact, from the FMUs' directional "
-                        "derivatives), stepped-sine, multisine (default), chirp, impulse or "
-                        "random. Example: --method stepped-sine")
+                        "derivatives), stepped-sine, multisine (default), chirp, impulse, "
+                        "random, or record (Welch H1 under the base motion of --record). "
+                        "Example: --method stepped-sine")
+    p.add_argument("--record", default=None, metavar="CSV",
+                   help="the base-motion record of --method record: a CSV file of time "
+                        "[s], displacement [m] (one optional header line, # comments; the "
+                        "BaseTable FMU's format), e.g. a measured road or shaker "
+                        "displacement. Example: --method record --record road.csv")
     p.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
                    help="a parameter of the mount's quarter car, repeatable; the mounts "
                         f"take: {mounts.help_list(detail='parameters')}. Example: --set C=400")
@@ -83,6 +89,11 @@ def _cmd_run(args) -> int:
             raise UsageError(f"run: --plot {pp}: use a .png, .pdf or .svg file name")
         check_out_file(pp, "run", "--plot")
     options = {}
+    if (args.method == "record") != (args.record is not None):
+        raise UsageError("run: --record FILE goes with --method record, and --method record "
+                         "needs it")
+    if args.record is not None:
+        options["base_record"] = args.record
     if fmi == 3 and not fmu_folder(fmu_dir, 3).is_dir():
         raise UsageError(f"run: --fmi 3: {fmu_folder(fmu_dir, 3)} (the FMI 3 FMUs) is not a folder")
     if fmi == 3:

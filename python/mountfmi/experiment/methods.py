@@ -62,7 +62,7 @@ from .. import mounts
 #: random 1.3e-2 at the resonance of the parallel mount at C = 400: warned).
 #: The master's coupling error is ~1e-3: `tolerance_of` raises the floor to 1e-2 there.
 TOLERANCE = {"linearize": 1e-6, "stepped-sine": 1e-3, "multisine": 1e-3, "chirp": 1e-2,
-             "impulse": 1e-2, "random": 1e-2}
+             "impulse": 1e-2, "random": 1e-2, "record": 1e-2}
 
 #: What each measure of `judge` is (its code in the CSV's warning column).
 VALIDITY = {
@@ -78,6 +78,8 @@ VALIDITY = {
                   "response the record misses",
     "resolution": "Welch resolution bias, (H1(df) - H1(2 df)) / 3 (Richardson)",
     "random": "random error from the coherence, sqrt((1 - g^2) / (2 n_d g^2))",
+    "halves": "half the change of T between the record's two halves (a start-up "
+              "transient, a record that is not stationary)",
     "conditioning": "rounding bound of the linear solve: eps cond(sI - A) times the "
                     "cancellation in C x + D u",
     "interpolation": "linear interpolation from the FFT grid (multisine at='requested': "
@@ -574,6 +576,101 @@ def _method_random(eng, freqs, o, info):
     return freqs, H_out, coh_out
 
 
+def record_table(record) -> "ex.Table":
+    """The base record of the record method: an excitation.Table, or a CSV file in the
+    BaseTable FMU's format (time [s], displacement [m]) read into one; ValueError naming
+    the file (and line) when it cannot be read."""
+    if isinstance(record, ex.Table):
+        return record
+    if record is None:
+        raise ValueError("method record needs option base_record: a CSV file (time [s], "
+                         "displacement [m]) or an excitation.Table")
+    path = Path(record)
+    if not path.is_file():
+        raise ValueError(f"base record {path}: no such file")
+    try:
+        return ex.Table.from_csv(path)
+    except UnicodeDecodeError:
+        raise ValueError(f"base record {path}: not a text file") from None
+    except ValueError as exc:
+        msg = str(exc)
+        raise ValueError(msg if str(path) in msg else f"base record {path}: {msg}") from None
+
+
+def _method_record(eng, freqs, o, info):
+    """T under a user's base-motion record (a measured road or shaker displacement): the
+    record, moved to start at 0 and faded in over its first tenth (at most 5 s), drives
+    the assembly; after the same time again for the start-up transient, Welch H1 (Hann,
+    50 % overlap, `segments` segments over what is left) on the FFT grid, interpolated.
+    The record's length sets the resolution: the validity says where it is too coarse
+    (Richardson), where the two halves disagree (a transient, a non-stationary record)
+    and where the coherence is low."""
+    rec = record_table(o["base_record"])
+    if np.ptp(rec.values) == 0.0:
+        raise ValueError("the base record's displacement is constant: no base motion to "
+                         "measure T with")
+    t0 = float(rec.times[0])
+    duration = float(rec.times[-1]) - t0
+    table = ex.Table(rec.times - t0, rec.values) if t0 != 0.0 else rec
+    t_fade = min(5.0, 0.1 * duration)
+    h = 1.0 / _fs(eng, o, float(freqs[-1]))
+    n_all = int(math.floor(duration / h))
+    n_skip = int(math.ceil(2.0 * t_fade / h))
+    segs = int(o["segments"])
+    n_seg = 2 * (n_all - n_skip) // (segs + 1)
+    if n_seg < 64 or n_seg * h * float(freqs[0]) < 1.0:
+        need = max(64 * h, 1.0 / float(freqs[0])) * (segs + 1) / 2 + 2.0 * t_fade
+        raise ValueError(f"base record of {duration:g} s: too short for {segs} Welch segments "
+                         f"down to {float(freqs[0]):g} Hz (about {need:.3g} s needed, or a "
+                         "higher lowest frequency)")
+    n_use = n_seg * (segs + 1) // 2
+    sess = eng.start(ex.Faded(table, t_fade), h)
+    sess.advance(n_skip + n_use)
+    _, u, y = sess.arrays(last=n_use)
+    fs = 1.0 / h
+
+    def h1(uu, yy, n):
+        with np.errstate(invalid="ignore", divide="ignore"):
+            H, _ = est.h1_h2(uu, yy, fs, nperseg=n, noverlap=n // 2, window="hann")
+        return H
+
+    H1, Hh = h1(u, y, n_seg), h1(u, y, n_seg // 2)
+    if H1.frequency_hz.size < 2:
+        raise ValueError("the base record has no motion left after its fade-in and "
+                         "start-up time")
+    half = n_use // 2
+    Ha, Hb = h1(u[:half], y[:half], n_seg // 2), h1(u[half:], y[half:], n_seg // 2)
+    H_out = _interp_complex(H1.frequency_hz, H1.response, freqs)
+    coh = np.interp(freqs, H1.frequency_hz, H1.coherence)
+    g2 = np.clip(coh, 1e-300, 1.0)
+    halves = _rel(_interp_complex(Ha.frequency_hz, Ha.response, freqs),
+                  _interp_complex(Hb.frequency_hz, Hb.response, freqs)) / 2.0
+    res_bias = _rel(_interp_complex(Hh.frequency_hz, Hh.response, freqs), H_out) / 3.0
+    df = fs / n_seg
+    nyquist = float(rec.band_hz[1])
+    info["record"] = {"duration_s": duration, "rows": int(rec.times.size),
+                      "start_s": t0, "fade_s": t_fade, "skipped_s": n_skip * h,
+                      "used_s": n_use * h, "step_s": h, "segments": segs, "df_hz": df,
+                      "record_nyquist_hz": nyquist}
+    info["estimator"] = ("Welch H1 (Hann, 50 % overlap) over the record after its fade-in "
+                         "and start-up transient, linearly interpolated")
+    below = int(np.sum(freqs < 2.0 * df))
+    if below:
+        info.setdefault("notes", []).append(
+            f"record: {below} frequencies below twice the resolution {df:.3g} Hz of a "
+            f"{duration:g} s record (a longer record resolves them)")
+    above = int(np.sum(freqs > nyquist))
+    if above:
+        info.setdefault("warnings", []).append(
+            f"record: {above} frequencies above the record's Nyquist frequency "
+            f"{nyquist:g} Hz: there the base motion is the spline between its rows")
+    info["validity_parts"] = {"resolution": res_bias, "halves": halves,
+                              "random": np.sqrt((1.0 - g2) / (2.0 * segs * g2)),
+                              "interpolation": _interp_error(H1.frequency_hz, H1.response,
+                                                             freqs)}
+    return freqs, H_out, coh
+
+
 def conditioning(lin, freqs, input_name, output_name):
     """Rounding error bound of lin.frequency_response relative to its value: eps times
     cond(sI - A) (the solve) times the cancellation |C||x| + |D||u| over |C x + D u|.
@@ -649,4 +746,5 @@ def reference(mount, params, fmu_dir, freqs, info):
 
 
 RUNNERS = {"stepped-sine": _method_stepped_sine, "multisine": _method_multisine,
-            "chirp": _method_chirp, "impulse": _method_impulse, "random": _method_random}
+            "chirp": _method_chirp, "impulse": _method_impulse, "random": _method_random,
+            "record": _method_record}

@@ -46,6 +46,9 @@ DEFAULTS = {
     # chirp / random (Welch) / impulse
     "bursts": 2, "segments": 4, "record": 30.0, "window": "force", "signal": "blr",
     "road_class": "A", "seed": 0, "decade_bands": 10.0,
+    # record: the base motion, a CSV file (time [s], displacement [m]: the BaseTable
+    # FMU's format) or an excitation.Table; only for method "record", which needs it
+    "base_record": None,
     "chirp_left_max": 0.1,       # chirp: largest response left at the end of a burst's
                                  # quiet tail (relative to its peak) before the method
                                  # refuses (methods.Unsuitable): beyond, the carry-over

@@ -16,7 +16,7 @@ import numpy as np
 
 from .. import mounts, parameters
 
-METHODS = ("linearize", "stepped-sine", "multisine", "chirp", "impulse", "random")
+METHODS = ("linearize", "stepped-sine", "multisine", "chirp", "impulse", "random", "record")
 ASSEMBLIES = tuple(mounts.ASSEMBLY_ROLES)   # monolithic, stitched, stitched-external
 
 

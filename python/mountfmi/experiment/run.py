@@ -37,7 +37,9 @@ def transmissibility(mount: str, freq_hz, params: Optional[dict] = None,
     "max" by default here --, kernel); stepped sine: settle_tol, check_periods,
     fit_periods, fade_periods, fade_max, settle_guess, max_time; multisine: band_ratio, max_offset,
     conv_tol, max_periods, at ("lines" | "requested"); chirp: bursts; random: segments,
-    signal ("blr" | "iso8608"), road_class, seed; impulse: record [s], window.
+    signal ("blr" | "iso8608"), road_class, seed; impulse: record [s], window; record:
+    base_record (a CSV file of time [s], displacement [m], or an excitation.Table: T
+    under that base motion by Welch H1), segments.
 
     fmi: 2 (default) or 3: the FMI version of the FMUs; FMI 3 FMUs are taken from the
     fmi3/ subfolder of fmu_dir (default fmus/fmi3). FMI 3 Co-Simulation holds inputs
@@ -94,6 +96,12 @@ def transmissibility(mount: str, freq_hz, params: Optional[dict] = None,
         raise ValueError(f"option at must be 'lines' or 'requested', not {o['at']!r}")
     if o["signal"] not in ("blr", "iso8608"):
         raise ValueError(f"option signal must be 'blr' or 'iso8608', not {o['signal']!r}")
+    if method == "record":   # the file read (and its errors) before any FMU is loaded
+        from .methods import record_table
+        o["base_record"] = record_table(o["base_record"])
+    elif o["base_record"] is not None:
+        raise ValueError(f"option base_record is the base motion of method record, not of "
+                         f"{method}")
     if o["window"] not in ("none", "force", "exponential", "force+exponential"):
         raise ValueError(f"option window {o['window']!r}: use none, force, exponential or "
                          "force+exponential")
