@@ -118,3 +118,11 @@ def test_cli_record(record, tmp_path):
         assert p.returncode == 2 and why in p.stderr, p.stderr
         assert len(p.stderr.strip().splitlines()) == 1
         assert not (tmp_path / "x.csv").exists()
+
+
+def test_a_sweep_refuses_method_record(tmp_path):
+    """A sweep's tasks carry no record: refused up front, one line, exit 2, nothing written."""
+    p = subprocess.run([sys.executable, "-m", "mountfmi", "sweep", "--method", "record",
+                        "--out", str(tmp_path / "sw")], capture_output=True, text=True)
+    assert p.returncode == 2 and "needs a base record" in p.stderr
+    assert len(p.stderr.strip().splitlines()) == 1 and not (tmp_path / "sw").exists()
