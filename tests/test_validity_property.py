@@ -19,9 +19,9 @@ from mountfmi import mounts
 from mountfmi.experiment import methods
 
 MOUNTS = ("parallel", "series", "typeI", "typeII")
-METHODS = ("linearize", "stepped-sine", "multisine", "chirp", "impulse", "random")
-#: parameter sets, cycled over MOUNTS (x 6 methods), and the seed: more with
-#: MOUNTFMI_VALIDITY_DRAWS / MOUNTFMI_VALIDITY_SEED (e.g. 48 draws: 288 cases)
+METHODS = ("linearize", "stepped-sine", "multisine", "chirp", "impulse", "random", "record")
+#: parameter sets, cycled over MOUNTS (x 7 methods), and the seed: more with
+#: MOUNTFMI_VALIDITY_DRAWS / MOUNTFMI_VALIDITY_SEED (e.g. 48 draws: 336 cases)
 DRAWS = int(os.environ.get("MOUNTFMI_VALIDITY_DRAWS", "12"))
 SEED = int(os.environ.get("MOUNTFMI_VALIDITY_SEED", "2"))
 FREQ = np.geomspace(0.5, 20.0, 7)
@@ -34,6 +34,17 @@ FREQ = np.geomspace(0.5, 20.0, 7)
 #: frequency, max_periods 6 (not 12) multisine periods; the judgement is the same (not
 #: settled, not periodic -> the measures say so).
 OPTIONS = {"stepped-sine": {"max_time": 40.0}, "multisine": {"max_periods": 6}}
+
+
+def _road_record():
+    """The record of method record: 200 s of band-limited random base motion at 250 Hz."""
+    from mountfmi import excitation as ex
+    sig = ex.BandLimitedRandom(1e-3, 0.2, 40.0, df=0.01, seed=3)
+    t = np.arange(0.0, 200.0, 0.004)
+    return ex.Table(t, sig.s(t))
+
+
+OPTIONS["record"] = {"base_record": _road_record()}
 
 
 def _draws():
