@@ -114,23 +114,35 @@ def test_two_pairs_become_one_call_with_the_second_angle_moved_up():
 
 @pytest.mark.parametrize("lines, why", [
     (["a4=(a2+a1);", "mf_sincos(a4,&a5,&a6);"], "the second angle needs the first's sine"),
-    (["a9=(a8*a1);", "a8=arg[0][1];", "mf_sincos(a8,&a5,&a6);"],
-     "a statement that stays reads what a moved one writes"),
-    (["a5=(a1*a1);", "a4=arg[0][1];", "mf_sincos(a4,&a5,&a6);"],
-     "a statement that stays writes the second call's result"),
-    (["a9=(a6*a1);", "a4=arg[0][1];", "mf_sincos(a4,&a5,&a6);"],
-     "a statement that stays reads the second call's result"),
-    (["a9=(a1*a1);", "a9=arg[0][1];", "mf_sincos(a9,&a5,&a6);"],
-     "a statement that stays writes what a moved one writes"),
     (["a4=arg[0][1];", "if (res[1]!=0) res[1][0]=a2;", "mf_sincos(a4,&a5,&a6);"],
      "not straight-line scalar code in between"),
-    (["a2=arg[0][1];", "mf_sincos(a2,&a5,&a6);"],
-     "a moved statement writes the first call's result"),
 ])
-def test_no_double_pair_when_it_could_change_a_result(lines, why):
+def test_no_double_pair_when_it_would_change_a_result(lines, why):
     code = _body("a1=arg[0][0];", "a8=arg[0][2];", "mf_sincos(a1,&a2,&a3);", *lines,
                  "res[0][0]=(a2+a3+a5+a6+a1);")
     assert pair_sincos2(code) == code, why
+
+
+@pytest.mark.parametrize("lines, renamed, why", [
+    (["a9=(a8*a1);", "a8=arg[0][1];", "mf_sincos(a8,&a5,&a6);"], "a8",
+     "a statement that stays reads what a moved one writes"),
+    (["a9=(a1*a1);", "a9=arg[0][1];", "mf_sincos(a9,&a5,&a6);"], "a9",
+     "a statement that stays writes what a moved one writes"),
+    (["a2=arg[0][1];", "mf_sincos(a2,&a5,&a6);"], "a2",
+     "a moved statement writes the first call's result"),
+    (["a5=(a1*a1);", "a4=arg[0][1];", "mf_sincos(a4,&a5,&a6);"], "a5",
+     "a statement that stays writes the second call's result"),
+    (["a9=(a6*a1);", "a4=arg[0][1];", "mf_sincos(a4,&a5,&a6);"], "a6",
+     "a statement that stays reads the second call's result"),
+])
+def test_a_conflict_is_merged_through_a_fresh_scalar(lines, renamed, why):
+    """CasADi's reused scalars: the moved statement (or the second call) writes a fresh
+    scalar a10 and a copy to the old name stands where it stood."""
+    code = _body("a1=arg[0][0];", "a8=arg[0][2];", "mf_sincos(a1,&a2,&a3);", *lines,
+                 "res[0][0]=(a2+a3+a5+a6+a1+a9);")
+    out = pair_sincos2(code)
+    assert "mf_sincos2(" in out and "  casadi_real a10" in out, why
+    assert f"  {renamed}=a10;" in out, why
 
 
 def test_the_first_angle_may_change_in_between():
@@ -172,7 +184,9 @@ def test_random_programs_give_the_same_bits(tmp_path):
     progs = [_random_program(rng, k) for k in range(300)]
     merged = [pair_sincos2(p).replace(f"prog{k}(", f"merged{k}(") for k, p in enumerate(progs)]
     assert sum("mf_sincos2(" in m for m in merged) > 150
-    src = "#include \"mf_math.h\"\n" + "\n".join(progs + merged) + "\n"
+    assert sum("casadi_real a" in m for m in merged) > 50    # merged through fresh scalars
+    src = ("#include \"mf_math.h\"\ntypedef double casadi_real;\n"
+           + "\n".join(progs + merged) + "\n")
     src += "int run(int k, int which, const double *x, double *y) {\n  const double *a[1] = {x};\n"
     src += "  double *r[1] = {y};\n  switch (which * 1000 + k) {\n"
     src += "".join(f"  case {k}: return prog{k}(a, r);\n  case {1000 + k}: return merged{k}(a, r);\n"

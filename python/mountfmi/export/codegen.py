@@ -296,10 +296,23 @@ def pair_sincos2(code: str) -> str:
     """Consecutive `mf_sincos` calls of pair_sincos's output two by two as one
     `mf_sincos2` (mf_math.c: the same bits, both reductions side by side): the second
     call's angle and the statements it needs move up before the first call, where that is
-    exactly equivalent -- straight-line scalar statements between, the moved ones not
-    reading the first call's results, and nothing in between reading or writing what a
-    moved statement or the second call writes, or writing what they read."""
+    exactly equivalent: straight-line scalar statements between, and the moved ones not
+    reading the first call's results.  CasADi reuses its scalars, so a moved statement
+    (or the second call) may write what the first call or a statement left behind reads
+    or writes: it then writes a fresh scalar (declared where it is first written), and a
+    copy to the old name stands where the statement stood."""
     lines = code.split("\n")
+    numbers = [int(t[1:]) for t in _TOKEN.findall(code)]
+    width = next((len(t) - 1 for t in _TOKEN.findall(code)), 4)
+    counter = [max(numbers, default=0)]
+
+    def fresh() -> str:
+        counter[0] += 1
+        return f"a{counter[0]:0{width}d}"
+
+    def sub(text: str, ren: dict) -> str:
+        return _TOKEN.sub(lambda mo: ren.get(mo.group(0), mo.group(0)), text)
+
     i = 0
     while i < len(lines):
         first = _SINCOS.match(lines[i])
@@ -317,38 +330,50 @@ def pair_sincos2(code: str) -> str:
             i = j if j > i else i + 1
             continue
         defs1, uses1 = {first.group(3), first.group(4)}, {first.group(2)}
-        defs2, uses2 = _statement(lines[j])
-        need, moved = set(uses2), []
+        second = _SINCOS.match(lines[j])
+        need, moved = {second.group(2)}, []
         for k in range(j - 1, i, -1):      # the backward slice of the second angle
             d, u = stmts[k]
             if d & need:
                 moved.append(k)
                 need = (need - d) | u
-        moved.reverse()
-        ok = not (need & defs1)            # the second angle needs the first call
-        stay = [k for k in range(i + 1, j) if k not in moved]
-        for k in moved:
-            d, u = stmts[k]
-            # the first call and the statements staying before k must not read or write
-            # what k writes, nor write what it reads
-            for dm, um in [(defs1, uses1)] + [stmts[m] for m in stay if m < k]:
-                if d & (dm | um) or u & dm:
-                    ok = False
-        for m in stay:                     # the second call now runs before them
-            dm, um = stmts[m]
-            if defs2 & (dm | um) or uses2 & dm:
-                ok = False
-        if not ok:
+        if need & defs1:                   # the second angle needs the first call
             i = j
             continue
         ind = first.group(1)
-        b = _SINCOS.match(lines[j])
-        block = [lines[k] for k in moved] + [
-            f"{ind}mf_sincos2({first.group(2)},{b.group(2)},&{first.group(3)},"
-            f"&{first.group(4)},&{b.group(3)},&{b.group(4)});"]
-        rest = [lines[k] for k in stay]
-        lines[i:j + 1] = block + rest
-        i += len(block) + len(rest)
+        block, rest, ren = [], [], {}
+        before = [(defs1, uses1)]          # what runs before a moved statement now ...
+        for k in range(i + 1, j):          # ... and ran before it: conflicts to rename
+            d, u = stmts[k]
+            if k not in moved:
+                rest.append(lines[k])
+                before.append((d, u))
+                continue
+            (v,), mo = d, _ASSIGN.match(lines[k])
+            rhs = sub(mo.group(2), ren)
+            if any(v in dm or v in um for dm, um in before):
+                nv = fresh()
+                block.append(f"{ind}casadi_real {nv}={rhs};")
+                rest.append(f"{ind}{v}={nv};")
+                before.append(({v}, {nv}))
+                ren[v] = nv
+            else:
+                block.append(f"{ind}{v}={rhs};")
+                ren.pop(v, None)
+        x2 = ren.get(second.group(2), second.group(2))
+        outs, copies = [], []
+        for o in (second.group(3), second.group(4)):
+            if any(o in dm or o in um for dm, um in before):
+                no = fresh()
+                block.append(f"{ind}casadi_real {no};")
+                copies.append(f"{ind}{o}={no};")
+                outs.append(no)
+            else:
+                outs.append(o)
+        block.append(f"{ind}mf_sincos2({first.group(2)},{x2},&{first.group(3)},"
+                     f"&{first.group(4)},&{outs[0]},&{outs[1]});")
+        lines[i:j + 1] = block + rest + copies
+        i += len(block) + len(rest) + len(copies)
     return "\n".join(lines)
 
 
