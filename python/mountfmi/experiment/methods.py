@@ -42,8 +42,10 @@ the change of T when the record is cut to 3/4, extrapolated by the decay ratio o
 last two quarters to the part the record misses; random the Welch resolution bias by
 Richardson (H1 again at half the segment length: the bias grows as df^2, so the
 difference is 3 times the bias at df) and the random error sqrt((1-g^2)/(2 n_d g^2)) of
-the coherence g^2 over n_d segments; linearize the rounding bound of its linear solves
-(eps cond(sI - A) times the cancellation; the directional derivatives are exact).
+the coherence g^2 over n_d segments; record (a user's base-motion record) the same two
+and half the change of T between the record's two halves (a start-up transient or a
+record that is not stationary shows there); linearize the rounding bound of its linear
+solves (eps cond(sI - A) times the cancellation; the directional derivatives are exact).
 """
 from __future__ import annotations
 
