@@ -281,11 +281,8 @@ _ASSIGN = re.compile(r"^\s*(a\d+)=([^;]*);$")
 
 
 def _statement(line: str):
-    """(defs, uses) of a straight-line statement of CasADi's C that only reads the
+    """(defs, uses) of a straight-line scalar assignment of CasADi's C that only reads the
     function's arguments (arg, never written) and its scalars, else None."""
-    mo = _SINCOS.match(line)
-    if mo:
-        return {mo.group(3), mo.group(4)}, {mo.group(2)}
     mo = _ASSIGN.match(line)
     if mo and not re.search(r"\b(res|w|iw)\b", mo.group(2)):
         return {mo.group(1)}, set(_TOKEN.findall(mo.group(2)))
@@ -302,9 +299,9 @@ def pair_sincos2(code: str) -> str:
     or writes: it then writes a fresh scalar (declared where it is first written), and a
     copy to the old name stands where the statement stood."""
     lines = code.split("\n")
-    numbers = [int(t[1:]) for t in _TOKEN.findall(code)]
-    width = next((len(t) - 1 for t in _TOKEN.findall(code)), 4)
-    counter = [max(numbers, default=0)]
+    tokens = _TOKEN.findall(code)
+    width = len(tokens[0]) - 1 if tokens else 4
+    counter = [max((int(t[1:]) for t in tokens), default=0)]
 
     def fresh() -> str:
         counter[0] += 1

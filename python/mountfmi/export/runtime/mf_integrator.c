@@ -151,7 +151,8 @@ static mf_status integrate(mf_instance *inst, const char *fn, double t0, double 
     const int nx = m->nx;
     const double rtol = inst->dyn.rtol, atol = rtol * MF_ATOL_SCALE;
     double *w = mf_work_integrator(inst);
-    double tau = 0.0, h, lfacold = ctrl_log(1e-4), carry;
+    const double lfloor = ctrl_log(1e-4);   /* facold's floor, ln 1e-4 */
+    double tau = 0.0, h, lfacold = lfloor, carry;
     int i, j, reject = 0, nsteps = 0, nfail = 0, eval_rejected = 0;
     rk_ctx c;
 
@@ -273,7 +274,7 @@ static mf_status integrate(mf_instance *inst, const char *fn, double t0, double 
             if (fac < 1.0 / FAC_MAX) fac = 1.0 / FAC_MAX;
             if (fac > 1.0 / FAC_MIN) fac = 1.0 / FAC_MIN;
             hnew = hh / fac;
-            lfacold = err > 1e-4 ? lerr : ctrl_log(1e-4);
+            lfacold = err > 1e-4 ? lerr : lfloor;
             if (reject && hnew > hh) hnew = hh;   /* no growth right after a rejection */
             reject = 0;
             memcpy(x, c.yn, (size_t)nx * sizeof(double));

@@ -1239,42 +1239,8 @@ MF_INLINE void trig_kernel(double rh, double rl, mf_dd *sp, mf_dd *cp)
     *cp = fast_two_sum(c.hi, c.lo);
 }
 
-MF_MATH_INTERNAL double mf_sin(double x)
-{
-    double ax = absd(x), res;
-    mf_dd r, s, c;
-    int n;
-    if (!(ax < inf_result()))
-        return is_nan(x) ? quiet(x) : nan_result();
-    if (ax < 0x1p-26) /* +-0, subnormals: x - x^3/6 rounds to x */
-        return x;
-    n = quadrant(ax, &r);
-    trig_kernel(r.hi, r.lo, &s, &c);
-    res = dd_round((n & 1) ? c : s);
-    if (n & 2)
-        res = -res;
-    return is_neg(x) ? -res : res;
-}
-
-MF_MATH_INTERNAL double mf_cos(double x)
-{
-    double ax = absd(x), res;
-    mf_dd r, s, c;
-    int n;
-    if (!(ax < inf_result()))
-        return is_nan(x) ? quiet(x) : nan_result();
-    if (ax < 0x1p-27) /* 1 - x^2/2 rounds to 1 */
-        return 1.0;
-    n = quadrant(ax, &r);
-    trig_kernel(r.hi, r.lo, &s, &c);
-    res = dd_round((n & 1) ? s : c);
-    return (n == 1 || n == 2) ? -res : res;
-}
-
-/* sin(x) and cos(x) from one argument reduction: the same bits as mf_sin(x), mf_cos(x)
-   (the same reduction and kernels), for the generated code's sin/cos pairs of one angle
-   (codegen.pair_sincos), which line-spectrum sources have for every line. */
-/* sin x and cos x from n and r of x = +-(n pi/2 + r) */
+/* sin x and cos x from n and r of x = +-(n pi/2 + r): the quadrant and sign logic of
+   mf_sin, mf_cos and mf_sincos alike */
 MF_INLINE void sincos_finish(double x, int n, mf_dd r, double *sp, double *cp)
 {
     mf_dd s, c;
@@ -1287,6 +1253,37 @@ MF_INLINE void sincos_finish(double x, int n, mf_dd r, double *sp, double *cp)
     *cp = flip_if(pick(odd, ds, dc), mask_of(n == 1 || n == 2));
 }
 
+MF_MATH_INTERNAL double mf_sin(double x)
+{
+    double ax = absd(x), s, c;
+    mf_dd r;
+    int n;
+    if (!(ax < inf_result()))
+        return is_nan(x) ? quiet(x) : nan_result();
+    if (ax < 0x1p-26) /* +-0, subnormals: x - x^3/6 rounds to x */
+        return x;
+    n = quadrant(ax, &r);
+    sincos_finish(x, n, r, &s, &c);
+    return s;
+}
+
+MF_MATH_INTERNAL double mf_cos(double x)
+{
+    double ax = absd(x), s, c;
+    mf_dd r;
+    int n;
+    if (!(ax < inf_result()))
+        return is_nan(x) ? quiet(x) : nan_result();
+    if (ax < 0x1p-27) /* 1 - x^2/2 rounds to 1 */
+        return 1.0;
+    n = quadrant(ax, &r);
+    sincos_finish(x, n, r, &s, &c);
+    return c;
+}
+
+/* sin(x) and cos(x) from one argument reduction: the same bits as mf_sin(x), mf_cos(x)
+   (the same reduction, kernel and finish), for the generated code's sin/cos pairs of one
+   angle (codegen.pair_sincos), which line-spectrum sources have for every line. */
 MF_MATH_INTERNAL void mf_sincos(double x, double *sp, double *cp)
 {
     double ax = absd(x);
