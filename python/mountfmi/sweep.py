@@ -194,16 +194,14 @@ def required_fmus(mount: str, assembly: str, fmi: int = 2, fmu_dir=None) -> list
     return names
 
 
-#: methods a sweep cannot run: record needs the user's base record, which a task has not
-NOT_SWEEPABLE = ("record",)
-
-
 def _choices(name: str, fallback: Sequence[str]) -> tuple:
     exp = _experiment()
     v = getattr(exp, name, None)
     if v is None:
         return tuple(fallback)
-    return tuple(x for x in v if not (name == "METHODS" and x in NOT_SWEEPABLE))
+    if name == "METHODS":   # those that need the user's record: a task carries none
+        return tuple(x for x in v if x not in _choices("RECORD_METHODS", ()))
+    return tuple(v)
 
 
 # ------------------------------------------------------------------------------ tasks
@@ -682,7 +680,7 @@ def prepare(spec_or_tasks, out_dir=None, jobs: Optional[int] = None, executor="l
     methods = _choices("METHODS", [DEFAULT_METHOD])
     assemblies = _choices("ASSEMBLIES", [DEFAULT_ASSEMBLY])
     for t in tasks:
-        if t.method in NOT_SWEEPABLE:
+        if t.method in _choices("RECORD_METHODS", ()):
             raise ValueError(f"method {t.method} needs a base record (python -m mountfmi run "
                              f"--method record --record FILE); a sweep does not take one")
         if t.method not in methods:

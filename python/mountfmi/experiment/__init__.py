@@ -6,7 +6,8 @@
 
 is the single entry point used by `python -m mountfmi run` and by the sweep. The mount
 is one of the catalogue's (mountfmi.mounts.names()), the assembly one of ASSEMBLIES and
-the method one of METHODS (linearize, stepped-sine, multisine, chirp, impulse, random).
+the method one of METHODS (linearize, stepped-sine, multisine, chirp, impulse, random,
+record).
 
 The package is split by what the parts are, each importing only those above it:
 
@@ -27,13 +28,13 @@ from __future__ import annotations
 
 from ..excitation import Faded
 from .cli import register_cli
-from .request import (ASSEMBLIES, FMI_VERSIONS, METHODS, check_fmi, default_fmu_dir,
-                      fmu_folder, parse_freq, parse_set, validate_params)
+from .request import (ASSEMBLIES, FMI_VERSIONS, METHODS, RECORD_METHODS, check_fmi,
+                      default_fmu_dir, fmu_folder, parse_freq, parse_set, validate_params)
 from .methods import TOLERANCE, Unsuitable, tolerance_of
 from .result import CSV_COLUMNS, TransmissibilityResult
 from .run import transmissibility
 
-__all__ = ["METHODS", "ASSEMBLIES", "TransmissibilityResult",
+__all__ = ["METHODS", "RECORD_METHODS", "ASSEMBLIES", "TransmissibilityResult",
            "transmissibility", "validate_params", "parse_freq", "parse_set",
            "default_fmu_dir", "register_cli", "Faded", "CSV_COLUMNS", "FMI_VERSIONS",
            "check_fmi", "fmu_folder", "TOLERANCE", "Unsuitable", "tolerance_of"]

@@ -10,8 +10,8 @@ import sys
 from pathlib import Path
 
 from .. import mounts
-from .request import (ASSEMBLIES, METHODS, check_fmi, default_fmu_dir, fmu_folder,
-                      parse_freq, parse_set, validate_params)
+from .request import (ASSEMBLIES, METHODS, RECORD_METHODS, check_fmi, default_fmu_dir,
+                      fmu_folder, parse_freq, parse_set, validate_params)
 from .run import transmissibility
 
 
@@ -89,7 +89,7 @@ def _cmd_run(args) -> int:
             raise UsageError(f"run: --plot {pp}: use a .png, .pdf or .svg file name")
         check_out_file(pp, "run", "--plot")
     options = {}
-    if (args.method == "record") != (args.record is not None):
+    if (args.method in RECORD_METHODS) != (args.record is not None):
         raise UsageError("run: --record FILE goes with --method record, and --method record "
                          "needs it")
     if args.record is not None:

@@ -17,6 +17,9 @@ import numpy as np
 from .. import mounts, parameters
 
 METHODS = ("linearize", "stepped-sine", "multisine", "chirp", "impulse", "random", "record")
+#: methods whose base motion is the user's record (option base_record), not a signal
+#: the method makes: a sweep's tasks, which carry none, cannot run them
+RECORD_METHODS = ("record",)
 ASSEMBLIES = tuple(mounts.ASSEMBLY_ROLES)   # monolithic, stitched, stitched-external
 
 

@@ -16,7 +16,8 @@ from .methods import (RUNNERS, judge, linearize_monolithic, linearize_stitched, 
                       tolerance_of)
 from .options import DEFAULTS, check_options
 from .. import mounts
-from .request import ASSEMBLIES, METHODS, check_fmi, fmu_folder, validate_params
+from .request import (ASSEMBLIES, METHODS, RECORD_METHODS, check_fmi, fmu_folder,
+                      validate_params)
 from .result import TransmissibilityResult
 
 #: decade_bands of the random method on the stitched assembly (see below)
@@ -96,7 +97,7 @@ def transmissibility(mount: str, freq_hz, params: Optional[dict] = None,
         raise ValueError(f"option at must be 'lines' or 'requested', not {o['at']!r}")
     if o["signal"] not in ("blr", "iso8608"):
         raise ValueError(f"option signal must be 'blr' or 'iso8608', not {o['signal']!r}")
-    if method == "record":   # the file read (and its errors) before any FMU is loaded
+    if method in RECORD_METHODS:   # the file read (its errors) before any FMU is loaded
         from .methods import record_table
         o["base_record"] = record_table(o["base_record"])
     elif o["base_record"] is not None:
