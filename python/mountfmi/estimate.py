@@ -199,7 +199,9 @@ def h1_h2(u, y, fs: float, nperseg: int, noverlap: Optional[int] = None,
     f, Puu = signal.welch(u, **kw)
     _, Pyy = signal.welch(y, **kw)
     _, Puy = signal.csd(u, y, **kw)     # E[conj(U) Y]
-    _, coh = signal.coherence(u, y, **kw)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        coh = np.abs(Puy) ** 2 / Puu / Pyy   # scipy.signal.coherence's formula, on the
+                                             # spectra above (it would compute them again)
     keep = Puu > 0
     f, Puu, Pyy, Puy, coh = f[keep], Puu[keep], Pyy[keep], Puy[keep], coh[keep]
     H1 = Puy / Puu
