@@ -1,5 +1,5 @@
 package MountFMI "Suspension mounts (parallel, series, extended series) and causal wrappers for FMU export"
-  annotation(version="0.1.0", Documentation(info="<html>
+  annotation(version="1.0.0", versionDate="2026-12-25", Documentation(info="<html>
 <p><b>MountFMI</b> models the four suspension mounts of the article
 <i>Evaluation of a Series-Type Mount Structure for Electric Vehicle Suspension System</i>
 (Machines 2025, 13(10), 903) and a fifth topology that shows how the library is extended.

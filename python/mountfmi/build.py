@@ -45,10 +45,13 @@ def register_cli(sub):
                    help="do not write: check that the FMUs in --out (and in --out/fmi3/ when "
                         "that folder exists) are fresh (CI's check)")
     p.add_argument("--out", default=None, metavar="DIR",
-                   help="output folder (default: fmus/, the checked-in FMUs, whose regression "
-                        "references are then regenerated too). Example: --out /tmp/fmus")
+                   help="output folder (default: in a checkout its fmus/, the checked-in FMUs, "
+                        "whose regression references are then regenerated too; from an installed "
+                        "package ./fmus; with --check the project's own FMUs). "
+                        "Example: --out /tmp/fmus")
     p.add_argument("--library", default=None, metavar="DIR",
-                   help="Modelica library folder (default: modelica/MountFMI)")
+                   help="Modelica library folder (default: the project's modelica/MountFMI, "
+                        "which an installed package carries)")
     p.add_argument("--no-references", action="store_true",
                    help="do not regenerate the regression references after a build into fmus/")
     p.add_argument("--tool", choices=["mountfmi", "omc"], default="mountfmi",
@@ -73,10 +76,12 @@ def _mount_list() -> str:
 def _cmd_build(args) -> int:
     from pathlib import Path
 
+    from . import data
     from .export import package
 
     library = Path(args.library) if args.library else package.DEFAULT_LIBRARY
-    out = Path(args.out) if args.out else package.DEFAULT_OUT
+    out = Path(args.out) if args.out else (package.DEFAULT_OUT if args.check
+                                           else data.default_build_out())
     if not (library / "package.mo").is_file():
         raise _usage()(f"build: --library {library} is not a Modelica package folder")
     try:
@@ -136,7 +141,8 @@ def _cmd_build(args) -> int:
     where = f"{out}" if versions == (2,) else (f"{out / package.FMI3_SUBDIR}" if versions == (3,)
                                                else f"{out} (FMI 3 in {out / package.FMI3_SUBDIR})")
     print(f"{len(results)} FMUs written to {where}")
-    if 2 in versions and not args.no_references and _same(out, package.DEFAULT_OUT):
+    if (2 in versions and not args.no_references and data.checkout() is not None
+            and _same(out, package.DEFAULT_OUT)):
         # the checked-in FMUs: their references follow them (CI compares against these)
         from . import regression
         built = [r.identifier for r in results if r.fmi_version == 2]

@@ -30,7 +30,7 @@ import tempfile
 from pathlib import Path
 
 __all__ = ["main", "UsageError", "ComputationError", "exit_code", "check_out_dir",
-           "check_out_file", "DEBUG_ENV"]
+           "check_out_file", "DEBUG_ENV", "version_text"]
 
 #: Set to 1 to get the traceback of an unexpected error (a bug) besides its one line.
 DEBUG_ENV = "MOUNTFMI_DEBUG"
@@ -49,9 +49,33 @@ class _Parser(argparse.ArgumentParser):
         raise UsageError(f"{self.prog}: {message}")
 
 
+def version_text() -> str:
+    """What `--version` prints: the package's version, where its FMUs and Modelica library
+    are, the FMU set's SHA-256 and the platforms it has binaries for."""
+    from . import __version__, data
+    lines = [f"MountFMI {__version__}"]
+    try:
+        fs = data.fmu_set(data.default_fmu_dir())
+        lines.append(f"FMUs: {fs['fmi2']} FMI 2 + {fs['fmi3']} FMI 3 in {fs['folder']}, "
+                     f"sha256 {fs['sha256']}")
+        lines += [f"platforms ({fmi}): {', '.join(p)}" for fmi, p in fs["platforms"].items()]
+        lines.append(f"Modelica library: {data.modelica_library()}")
+    except OSError as exc:              # a package without its data still says its version
+        lines.append(f"data: {_first_line(exc)}")
+    return "\n".join(lines)
+
+
+class _Version(argparse.Action):
+    def __call__(self, parser, namespace, values, option_string=None):
+        print(version_text())
+        parser.exit()
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="python -m mountfmi",
                      description="Modelica/FMI co-simulation of series and parallel suspension mounts")
+    parser.add_argument("--version", action=_Version, nargs=0,
+                        help="print the version, the FMU set's hash and platforms, and exit")
     sub = parser.add_subparsers(dest="verb", required=True, parser_class=_Parser)
     for register in _verbs():
         register(sub)
@@ -63,7 +87,7 @@ def _verbs():
     found = []
     import importlib
     for mod in ("build", "experiment", "sweep", "bench", "regression", "rig", "fit", "design",
-                "crosscheck", "regress"):
+                "crosscheck", "regress", "release"):
         try:
             m = importlib.import_module(f"mountfmi.{mod}")
         except ImportError:

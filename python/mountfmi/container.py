@@ -34,12 +34,11 @@ from typing import Mapping, Sequence
 import attrs
 import fmpy
 
-from . import mounts
+from . import data, mounts
 
 __all__ = ["ContainerError", "QUARTER_CAR_CONNECTIONS", "QUARTER_CAR_OUTPUTS",
            "build_container", "quarter_car_container", "reference_loop", "container_available"]
 
-REPO = Path(__file__).resolve().parents[2]
 QUARTER_CAR_CONNECTIONS = (("base.s", "mount.s_a"), ("base.v", "mount.v_a"),
                            ("body.s", "mount.s_b"), ("body.v", "mount.v_b"),
                            ("mount.f_b", "body.f"))
@@ -225,7 +224,7 @@ def build_container(out_path: str | os.PathLike, components: Mapping[str, str | 
 def _fmu_dir(fmu_dir, fmi_version: int) -> Path:
     if fmu_dir is not None:
         return Path(fmu_dir)
-    return REPO / "fmus" / ("fmi3" if fmi_version == 3 else "")
+    return data.fmu_dir() / ("fmi3" if fmi_version == 3 else "")
 
 
 def quarter_car_container(out_path: str | os.PathLike, mount: str = "series",

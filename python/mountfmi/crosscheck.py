@@ -24,28 +24,19 @@ from pathlib import Path
 
 import fmpy
 
-from . import regression
+from . import __version__, data, regression
 
 __all__ = ["TOOL_NAME", "tool_version", "export_crosscheck", "validate", "register_cli",
            "CrossCheckExport"]
 
 TOOL_NAME = "MountFMI"
-REPO = Path(__file__).resolve().parents[2]
-FMU_DIR = REPO / "fmus"
+FMU_DIR = data.fmu_dir()
 PLATFORMS = {"2.0": fmpy.platform, "3.0": fmpy.platform_tuple}  # linux64 / x86_64-linux
 
 
 def tool_version() -> str:
-    try:
-        from importlib.metadata import version
-        return version("mountfmi")
-    except Exception:
-        pass
-    try:
-        import tomllib
-        return tomllib.loads((REPO / "pyproject.toml").read_text())["project"]["version"]
-    except Exception:
-        return "0.0.0"
+    """The exporting tool's version: the package's one version string."""
+    return __version__
 
 
 @dataclasses.dataclass

@@ -32,14 +32,13 @@ evaluator of the stored coefficient text; no SymPy, no eval).
 changes): a folder with a ``manifest.json`` (what `python -m mountfmi build --out DIR`
 writes), its ``fmi3/`` subfolder (the FMI 3 variants, entries "fmi3_models"), or a folder
 of FMUs copied without a manifest, which is read with the default catalogue's names
-(``fmus/`` of the repository, or $MOUNTFMI_FMU_DIR) and opens its own FMU files.
+(the project's FMUs, `mountfmi.data`, or $MOUNTFMI_FMU_DIR) and opens its own FMU files.
 A missing or damaged manifest is an error that names the command that rebuilds it.
 """
 from __future__ import annotations
 
 import json
 import math
-import os
 import textwrap
 import threading
 import xml.etree.ElementTree as ET
@@ -49,6 +48,7 @@ from typing import Mapping, Optional
 
 import numpy as np
 
+from . import data
 from .export.transfer import coefficients as _coefficients, evaluate as _evaluate
 
 __all__ = ["CatalogueError", "UnknownMount", "NoClosedForm", "Parameter", "Mount",
@@ -57,7 +57,6 @@ __all__ = ["CatalogueError", "UnknownMount", "NoClosedForm", "Parameter", "Mount
 
 MANIFEST = "manifest.json"
 FMI3_SUBDIR = "fmi3"
-_REPO_FMUS = Path(__file__).resolve().parents[2] / "fmus"
 
 #: The roles of one mount (the manifest's "mounts" entries) and the shared ones.
 MOUNT_ROLES = ("forceElement", "quarterCar", "twoMassQuarterCar", "rig")
@@ -82,14 +81,13 @@ class NoClosedForm(ValueError):
 
 
 def default_fmu_dir() -> Path:
-    """fmus/ of the repository ($MOUNTFMI_FMU_DIR overrides): the default catalogue."""
-    env = os.environ.get("MOUNTFMI_FMU_DIR")
-    return Path(env) if env else _REPO_FMUS
+    """The project's FMUs ($MOUNTFMI_FMU_DIR overrides): the default catalogue."""
+    return data.default_fmu_dir()
 
 
 def _build_command(folder: Path) -> str:
     try:
-        same = folder.resolve() == _REPO_FMUS.resolve()
+        same = folder.resolve() == data.default_build_out().resolve()
     except OSError:
         same = False
     return "python -m mountfmi build" + ("" if same else f" --out {folder}")

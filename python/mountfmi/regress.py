@@ -230,8 +230,9 @@ def register_cli(sub):
                                    "unwritable report), one line on stderr, nothing written. "
                                    "Example: python -m mountfmi regress fmus --junit "
                                    "ci-output/regress.xml")
-    p.add_argument("fmu_dir", metavar="FMU_DIR",
-                   help="folder of the FMUs to check (FMI 2 and/or 3; subfolders too)")
+    p.add_argument("fmu_dir", metavar="FMU_DIR", nargs="?", default=None,
+                   help="folder of the FMUs to check (FMI 2 and/or 3; subfolders too; "
+                        "default: the project's own FMUs, which an installed package carries)")
     p.add_argument("--references", default=str(regression.REFERENCE_DIR), metavar="DIR",
                    help=f"folder of the cross-check references (default {regression.REFERENCE_DIR})")
     p.add_argument("--junit", default=None, metavar="FILE",
@@ -255,7 +256,8 @@ def _cmd(args) -> int:
             _writable(junit_path, "--junit", folder=False)
         if plot_dir is not None:
             _writable(plot_dir, "--plots", folder=True)
-        cases = prepare(Path(args.fmu_dir), Path(args.references))
+        fmu_dir = Path(args.fmu_dir) if args.fmu_dir is not None else regression.FMU_DIR
+        cases = prepare(fmu_dir, Path(args.references))
     except RegressInputError as exc:
         raise UsageError(f"regress: {exc}") from None
     outcomes = run(cases, plot_dir)

@@ -19,13 +19,14 @@ import fmpy
 import numpy as np
 from fmpy.util import read_csv, read_ref_opt_file, validate_result, write_csv
 
+from . import data
+
 __all__ = ["REFERENCE_DIR", "RTOL", "ATOL", "inputs_for", "simulate", "write_references",
            "compare", "Deviation", "Reference", "read_reference", "undriven_inputs", "deviations", "plot", "register_cli", "curves", "curve", "write_curve_references",
            "compare_curve", "write_build_references"]
 
-REPO = Path(__file__).resolve().parents[2]
-REFERENCE_DIR = REPO / "tests" / "regression" / "references"
-FMU_DIR = REPO / "fmus"
+REFERENCE_DIR = data.reference_dir()
+FMU_DIR = data.fmu_dir()
 RTOL = 1e-6
 ATOL = 1e-14
 STOP, STEP = 3.0, 1e-3

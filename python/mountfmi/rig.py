@@ -119,7 +119,7 @@ F_REF = math.sqrt(BAND[0] * BAND[1])   # 31.62 Hz: k_pad is the storage stiffnes
 
 
 def default_fmu_dir() -> Path:
-    """fmus/ of the repository (MOUNTFMI_FMU_DIR overrides): mounts.default_fmu_dir()."""
+    """The project's FMUs (MOUNTFMI_FMU_DIR overrides): mounts.default_fmu_dir()."""
     return mounts.default_fmu_dir()
 
 

@@ -85,6 +85,7 @@ from typing import Any, Iterable, Mapping, Optional, Sequence, Union
 import numpy as np
 
 from . import closedform as cf
+from . import data
 from . import mounts as _catalogue
 from . import parameters
 from . import report
@@ -160,7 +161,7 @@ def default_fmu_dir() -> Path:
     fn = getattr(_experiment(), "default_fmu_dir", None)
     if callable(fn):
         return Path(fn())
-    return Path(__file__).resolve().parents[2] / "fmus"
+    return data.default_fmu_dir()
 
 
 def task_fmi(task) -> int:
@@ -525,7 +526,7 @@ def _dask_task(task_dict: Mapping, digest: str, blobs: Mapping[str, bytes]) -> d
 
 def _package_zip() -> Path:
     import zipfile
-    pkg = Path(__file__).resolve().parent
+    pkg = data.package_dir()
     fd, tmp = tempfile.mkstemp(prefix="mountfmi-", suffix=".zip")
     os.close(fd)
     with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as z:
@@ -655,7 +656,7 @@ def _sha256_file(path: Path) -> str:
 
 def code_sha256() -> str:
     """SHA-256 over the package's Python sources: which code computed a journal."""
-    pkg = Path(__file__).resolve().parent
+    pkg = data.package_dir()
     h = hashlib.sha256()
     for p in sorted(pkg.rglob("*.py")):
         if "__pycache__" in p.parts:

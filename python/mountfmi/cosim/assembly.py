@@ -33,7 +33,7 @@ from typing import Mapping, Sequence
 import networkx as nx
 import numpy as np
 
-from .. import mounts
+from .. import data, mounts
 from ..fmu import FMUError, LoadedFMU, open_fmu
 from ..parameters import any_mount, check as check_parameters
 
@@ -97,11 +97,8 @@ def _split(name: str) -> tuple[str, str]:
 
 
 def default_fmu_dir() -> Path:
-    """``fmus/`` of the working directory if there is one, else the repository's."""
-    here = Path("fmus")
-    if here.is_dir():
-        return here
-    return Path(__file__).resolve().parents[3] / "fmus"
+    """The project's FMUs, or $MOUNTFMI_FMU_DIR (`mountfmi.data.default_fmu_dir`)."""
+    return data.default_fmu_dir()
 
 
 def _open_with_retry(path: Path, what: str, attempts: int = 20, wait: float = 0.25) -> LoadedFMU:
@@ -424,9 +421,7 @@ _ROAD_CLASS = {c: float(i + 1) for i, c in enumerate("ABCDEFGH")}
 
 
 def _source_dir(fmu_dir) -> Path:
-    d = Path(fmu_dir) if fmu_dir is not None else default_fmu_dir()
-    if not d.is_dir() and not d.is_absolute():
-        d = Path(__file__).resolve().parents[3] / d
+    d = data.resolve_fmu_dir(fmu_dir)
     return d
 
 
@@ -668,7 +663,7 @@ SOURCE_ENVELOPE = {"offset": 0.0, "fade_in": 0.0, "t_off": -1.0, "fade_out": 0.0
 
 
 def quarter_car(mount: str, assembly: str = "stitched", params: Mapping[str, float] | None = None,
-                fmu_dir: str | os.PathLike | None = "fmus", base=None) -> Assembly:
+                fmu_dir: str | os.PathLike | None = None, base=None) -> Assembly:
     """The quarter car (base -> mount -> body) as an assembly.
 
     * ``"stitched"``: base-motion source -> mount -> Body, three FMUs; `base` is a harness
@@ -683,9 +678,7 @@ def quarter_car(mount: str, assembly: str = "stitched", params: Mapping[str, flo
     takes both. Components are named "base", "mount", "body" (or "car", with aliases
     body.s/v/a and mount.f_b so the same names can be recorded from every assembly).
     """
-    d = Path(fmu_dir) if fmu_dir is not None else default_fmu_dir()
-    if not d.is_dir() and not d.is_absolute():
-        d = Path(__file__).resolve().parents[3] / d
+    d = data.resolve_fmu_dir(fmu_dir)
     try:
         m = mounts.get(mount, d)
         body_names = {p.name for p in m.body_parameters}

@@ -39,7 +39,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import cache
+from .. import cache, data
 
 __all__ = ["load", "status", "OP", "WIDTH", "CFLAGS", "VERSION", "CALL_NAMES", "program",
            "address", "run"]
@@ -59,7 +59,7 @@ CALL_NAMES = {OP["dostep"]: "fmi2DoStep", OP["set"]: "fmi2SetReal",
               OP["set3"]: "fmi3SetFloat64", OP["get3"]: "fmi3GetFloat64",
               OP["god3"]: "fmi3GetOutputDerivatives"}
 
-_SOURCE = Path(__file__).with_name("kernel.c")
+_SOURCE = data.package_file("cosim/kernel.c")
 
 
 def address(obj) -> int:

@@ -24,7 +24,7 @@ ASSEMBLIES = tuple(mounts.ASSEMBLY_ROLES)   # monolithic, stitched, stitched-ext
 
 
 def default_fmu_dir() -> Path:
-    """fmus/ of the repository (MOUNTFMI_FMU_DIR overrides): mounts.default_fmu_dir()."""
+    """The project's FMUs (MOUNTFMI_FMU_DIR overrides): mounts.default_fmu_dir()."""
     return mounts.default_fmu_dir()
 
 

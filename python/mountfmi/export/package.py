@@ -46,17 +46,17 @@ import casadi
 import fmpy
 import pymoca
 
+from .. import data
 from . import catalogue, codegen, frontend, structure, toolchain, transfer
 
 __all__ = ["BuildError", "BuildResult", "build_fmu", "build_all", "list_models", "read_catalogue",
            "library_hash", "exporter_hash", "RUNTIME_DIR", "DEFAULT_LIBRARY",
            "DEFAULT_PACKAGE", "fmu_sources", "FMI3_SUBDIR", "parse_fmi_versions"]
 
-RUNTIME_DIR = Path(__file__).parent / "runtime"
+RUNTIME_DIR = data.package_file("export/runtime")
 FMPY_HEADERS = Path(fmpy.__file__).parent / "c-code"
-REPO_ROOT = Path(__file__).resolve().parents[3]
-DEFAULT_LIBRARY = REPO_ROOT / "modelica" / "MountFMI"
-DEFAULT_OUT = REPO_ROOT / "fmus"
+DEFAULT_LIBRARY = data.modelica_library()
+DEFAULT_OUT = data.fmu_dir()        # the project's FMUs (`build` writes to data.default_build_out())
 DEFAULT_PACKAGE = "MountFMI.FMUs"
 FMI3_SUBDIR = "fmi3"        # FMI 3 variants live in <out>/fmi3/<Model>.fmu
 MANIFEST_KEY3 = "fmi3_models"
@@ -97,7 +97,7 @@ def library_hash(library: Path = DEFAULT_LIBRARY) -> str:
 
 
 def exporter_hash() -> str:
-    here = Path(__file__).parent
+    here = data.package_file("export")
     files = [p for p in here.rglob("*") if p.is_file() and p.suffix in (".py", ".c", ".h")
              and "__pycache__" not in p.parts]
     return _hash_files(files, here)
