@@ -132,14 +132,19 @@ def _fmu_readme(manifest: dict, ssps: list[str]) -> str:
     roles.update({ident: role for role, ident in manifest.get("roles", {}).items() if ident})
     roles.update({ident: f"{signal} base motion" for signal, ident in
                   manifest.get("sources", {}).items() if ident not in roles})
-    rows = []
+    rows, platforms = [], {}
     for ident in sorted(manifest.get("models", {})):
         md = read_model_description(fmus / f"{ident}.fmu")
-        plat2 = sorted({b.split("/")[1] for b in manifest["models"][ident]["binaries_sha256"]})
         m3 = manifest.get("fmi3_models", {}).get(ident)
-        plat3 = sorted({b.split("/")[1] for b in m3["binaries_sha256"]}) if m3 else []
+        for fmi, entry in (("FMI 2", manifest["models"][ident]), ("FMI 3", m3)):
+            if entry:
+                found = ", ".join(sorted({b.split("/")[1] for b in entry["binaries_sha256"]}))
+                platforms.setdefault(fmi, {}).setdefault(found, []).append(ident)
         rows.append(f"| `{ident}` | {roles.get(ident, '-')} | {md.description or ''} | "
-                    f"{', '.join(plat2)} | {', '.join(plat3) or '-'} |")
+                    f"{'2.0, 3.0' if m3 else '2.0'} |")
+    plat_lines = "\n".join(
+        f"- {fmi}: {found}" + ("" if len(by) == 1 else f" ({', '.join(idents)})")
+        for fmi, by in platforms.items() for found, idents in by.items())
     ssp_lines = "\n".join(f"- `ssp/{s}`" for s in ssps)
     return f"""# MountFMI {__version__}: the FMUs
 
@@ -169,8 +174,12 @@ Co-Simulation and Model Exchange, its C sources (`sources/`, with a `CMakeLists.
 
 ## The FMUs
 
-| FMU | role | description | FMI 2 platforms | FMI 3 platforms |
-|---|---|---|---|---|
+Binaries (the platform folders of each FMU's `binaries/`):
+
+{plat_lines}
+
+| FMU | role | description | FMI |
+|---|---|---|---|
 {chr(10).join(rows)}
 
 ## SSP files
