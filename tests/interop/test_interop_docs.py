@@ -1,5 +1,5 @@
-"""docs/importing.md: its Modelica example is valid Modelica, and its interface table is
-what the FMUs declare (names, causality, units, which input is the derivative of which)."""
+"""The importing guide (docs/importing/): its Modelica example is valid Modelica, and its
+interface table (docs/importing/index.md) is what the FMUs declare (names, causality, units, which input is the derivative of which)."""
 import re
 from pathlib import Path
 
@@ -11,7 +11,8 @@ from mountfmi import fmu as F
 from interop_helpers import MODELS
 
 REPO = Path(__file__).resolve().parents[2]
-DOC = REPO / "docs" / "importing.md"
+GUIDE = REPO / "docs" / "importing"
+DOC = GUIDE / "index.md"
 FAMILIES = {
     "mounts": ["ParallelMount", "SeriesMount", "ExtendedSeriesTypeI", "ExtendedSeriesTypeII",
                "ExtendedSeriesTypeIII"],
@@ -34,7 +35,8 @@ def _table():
 
 
 def test_modelica_example_parses():
-    blocks = re.findall(r"```modelica\n(.*?)```", DOC.read_text(), re.S)
+    blocks = [b for page in sorted(GUIDE.glob("*.md"))
+              for b in re.findall(r"```modelica\n(.*?)```", page.read_text(), re.S)]
     assert blocks
     for b in blocks:
         tree = pymoca.parser.parse(b, bypass_cache=True)

@@ -568,7 +568,7 @@ def check_macho_slice(mach: bytes, target: str, identifier: str,
     # every dylib's export trie and makes them external; ld64 keeps them private.  They
     # are the linker's own data symbols (the image's header and its atexit handle), not
     # functions and not the model's code, and no zig option removes them: they are the
-    # only allowed exports besides the FMI functions and mf_stats (docs/importing.md).
+    # only allowed exports besides the FMI functions and mf_stats (docs/importing/fmu-files.md).
     expected = expected_exports(fmi_version, "_") | MACHO_LINKER_SYMBOLS
     problems += _diff("export trie", _trie_exports(b), expected)
     nlist_ext = {s.name for s in b.symbols      # N_EXT, not N_PEXT, N_SECT / N_ABS / N_INDR

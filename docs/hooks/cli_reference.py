@@ -1,0 +1,93 @@
+"""The CLI reference, generated from the argparse parsers at build time.
+
+`mountfmi.cli.build_parser()` returns the full parser with every verb; this module walks
+it, so the page says exactly what `python -m mountfmi <verb> --help` says: a verb or an
+option added, renamed or removed changes the page on the next build.
+"""
+from __future__ import annotations
+
+import argparse
+
+
+def _cell(text) -> str:
+    return " ".join(str(text).split()).replace("|", "\\|")
+
+
+def verbs(parser: argparse.ArgumentParser) -> dict:
+    """{verb: its subparser}, in the order they were registered."""
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            return dict(action.choices)
+    return {}
+
+
+def _helps(parser: argparse.ArgumentParser) -> dict:
+    """{verb: its one-line help} as `python -m mountfmi --help` lists them."""
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            return {a.dest: a.help for a in action._choices_actions}
+    return {}
+
+
+def arguments(parser: argparse.ArgumentParser) -> list:
+    """[(names, help, default)] of every argument of one parser but -h."""
+    formatter = parser._get_formatter()
+    out = []
+    for action in parser._actions:
+        if isinstance(action, (argparse._HelpAction, argparse._SubParsersAction)):
+            continue
+        if action.option_strings:
+            names = ", ".join(action.option_strings)
+            if action.nargs != 0:
+                metavar = formatter._format_args(action, action.dest.upper())
+                names = f"{names} {metavar}"
+        else:
+            names = formatter._format_args(action, action.dest)
+        help_text = formatter._expand_help(action) if action.help else ""
+        default = action.default
+        if default in (None, False, argparse.SUPPRESS) or action.nargs == 0:
+            default = ""
+        out.append((names, help_text, default))
+    return out
+
+
+def _section(title: str, parser: argparse.ArgumentParser, level: int) -> list:
+    lines = [f"{'#' * level} {title}", ""]
+    if parser.description:
+        lines += [_cell(parser.description), ""]
+    usage = parser.format_usage().strip()
+    lines += ["```text", usage, "```", ""]
+    args = arguments(parser)
+    if args:
+        lines += ["| argument | what | default |", "|---|---|---|"]
+        lines += [f"| `{_cell(n)}` | {_cell(h)} | {'' if d == '' else f'`{_cell(d)}`'} |"
+                  for n, h, d in args]
+        lines.append("")
+    return lines
+
+
+def render(parser: argparse.ArgumentParser | None = None) -> str:
+    """The Markdown page of the whole command line."""
+    if parser is None:
+        from mountfmi.cli import build_parser
+        parser = build_parser()
+    subs = verbs(parser)
+    helps = _helps(parser)
+    lines = ["# CLI reference", "",
+             "Generated from the argparse parsers when the handbook is built "
+             "(`mountfmi.cli.build_parser()`), so it is what `python -m mountfmi <verb> "
+             "--help` prints. Exit codes, the same in every verb: **0** done, **1** the "
+             "computation failed, **2** the input is wrong (see "
+             "[Reliability and security](reliability.md#exit-codes)).", "",
+             "| verb | what |", "|---|---|"]
+    lines += [f"| [`{v}`](#{v}) | {_cell(helps.get(v) or '')} |" for v in subs]
+    lines.append("")
+    top = [a for a in arguments(parser)]
+    if top:
+        lines += ["## python -m mountfmi", "", "| argument | what | default |", "|---|---|---|"]
+        lines += [f"| `{_cell(n)}` | {_cell(h)} | {'' if d == '' else f'`{_cell(d)}`'} |"
+                  for n, h, d in top]
+        lines.append("")
+    for verb, sub in subs.items():
+        lines += _section(verb, sub, 2)
+    return "\n".join(lines)
