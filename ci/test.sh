@@ -50,6 +50,16 @@ rc=$?
 "$VENV/bin/python" -m mountfmi regress fmus --junit ci-output/regress.xml
 regress_rc=$?
 [ "$rc" -ne 0 ] || rc=$regress_rc
+# The handbook and the examples (issue #26): every example runs and checks itself, then
+# the site builds with --strict (a broken link, a missing figure or a stale reference
+# fails). Not in the quick tier. The site goes to ci-output/site (a build output).
+if [[ " $* " != *" --quick "* ]]; then
+  "$VENV/bin/python" -m pip install -q -e ".[docs]" &&
+  "$VENV/bin/python" examples/run_all.py &&
+  MOUNTFMI_DOCS_REQUIRE_FIGURES=1 NO_MKDOCS_2_WARNING=1 "$VENV/bin/python" -m mkdocs build --strict -q --site-dir ci-output/site
+  docs_rc=$?
+  [ "$rc" -ne 0 ] || rc=$docs_rc
+fi
 wait "$warm" || { echo "zig warm-up failed (see ci-output/warm-zig.log)"; [ "$rc" -ne 0 ] || rc=1; }
 set -e
 if [ "$rc" -eq 5 ]; then

@@ -67,19 +67,13 @@ def _section(title: str, parser: argparse.ArgumentParser, level: int) -> list:
 
 
 def render(parser: argparse.ArgumentParser | None = None) -> str:
-    """The Markdown page of the whole command line."""
+    """The Markdown of the whole command line (docs/cli.md holds the page around it)."""
     if parser is None:
         from mountfmi.cli import build_parser
         parser = build_parser()
     subs = verbs(parser)
     helps = _helps(parser)
-    lines = ["# CLI reference", "",
-             "Generated from the argparse parsers when the handbook is built "
-             "(`mountfmi.cli.build_parser()`), so it is what `python -m mountfmi <verb> "
-             "--help` prints. Exit codes, the same in every verb: **0** done, **1** the "
-             "computation failed, **2** the input is wrong (see "
-             "[Reliability and security](reliability.md#exit-codes)).", "",
-             "| verb | what |", "|---|---|"]
+    lines = ["| verb | what |", "|---|---|"]
     lines += [f"| [`{v}`](#{v}) | {_cell(helps.get(v) or '')} |" for v in subs]
     lines.append("")
     top = [a for a in arguments(parser)]

@@ -1,6 +1,6 @@
 """MkDocs hook: the pages generated from the project itself when the handbook is built.
 
-* ``cli.md`` from the argparse parsers (`cli_reference`);
+* the CLI reference on ``cli.md``, from the argparse parsers (`cli_reference`);
 * ``fmus/<Model>.md`` for every FMU of the manifest, and the table of them on
   ``fmus/index.md`` (`fmu_pages`);
 * ``examples/index.md`` and ``examples/<name>.md`` with each example's figure
@@ -24,8 +24,9 @@ from mkdocs.structure.files import File  # noqa: E402
 from mkdocs.structure.nav import Section  # noqa: E402
 from mkdocs.structure.pages import Page  # noqa: E402
 
-#: The marker on fmus/index.md replaced by the table of every FMU.
+#: The markers replaced on their pages: the table of every FMU, the CLI reference.
 FMU_TABLE = "<!-- the FMU table: generated -->"
+CLI_REFERENCE = "<!-- the CLI reference: generated -->"
 
 
 def _fmu_dir():
@@ -36,7 +37,7 @@ def _fmu_dir():
 def generated_pages() -> dict:
     """{docs-relative path: Markdown} of every generated page."""
     fmu_dir = _fmu_dir()
-    pages = {"cli.md": cli_reference.render(), "examples/index.md": example_pages.index()}
+    pages = {"examples/index.md": example_pages.index()}
     for model in fmu_pages.models(fmu_dir):
         pages[fmu_pages.page_name(model)] = fmu_pages.render(fmu_dir, model)
     for script in example_pages.scripts():
@@ -57,8 +58,16 @@ def on_files(files, config):
 
 def on_page_markdown(markdown, page, config, files):
     if page.file.src_uri == "fmus/index.md":
-        return markdown.replace(FMU_TABLE, fmu_pages.index_rows(_fmu_dir()))
+        return _replace(markdown, FMU_TABLE, fmu_pages.index_rows(_fmu_dir()))
+    if page.file.src_uri == "cli.md":
+        return _replace(markdown, CLI_REFERENCE, cli_reference.render())
     return markdown
+
+
+def _replace(markdown, marker, text):
+    if marker not in markdown:
+        raise RuntimeError(f"the page lost its marker {marker}")
+    return markdown.replace(marker, text)
 
 
 def _section(items, title):
