@@ -1,11 +1,12 @@
 """The quick tier: `pytest --quick` (what `bash ci/test.sh --quick` passes on).
 
 The whole suite is what CI and the README's test command run. The quick tier is for the
-edit loop: every package's unit tests, but each parametrised test only for one FMU of
-every kind, one mount and one method per assembly, and none of the tests that rebuild
-every FMU, run the binaries under Wine or qemu, fuzz, kill processes or build a copy of
-the repository. It is defined here, in one place, by what it leaves out, so a new test
-file joins it by default.
+edit loop, in about three minutes on the 2-core machine: each package's unit tests
+(QUICK, one or two files a package), and of every parametrised test there only the
+cases of one FMU of every kind, one mount and one method per assembly. It leaves out
+what makes the suite long: rebuilding every FMU, running the binaries under Wine and
+qemu, fuzzing, killing sweeps, the command line and the exporter's catalogue checks in
+subprocesses and library copies, a copy of the repository with new mounts.
 """
 from __future__ import annotations
 
@@ -16,17 +17,26 @@ import pytest
 
 REPO = Path(__file__).resolve().parents[1]
 
-#: Whole files left out of the quick tier, each for what makes it slow.
-LEFT_OUT = {
-    "tests/test_adding_a_mount.py": "builds a copy of the repository with two new mounts",
-    "tests/regression/test_freshness.py": "rebuilds every FMU for every platform",
-    "tests/platforms/test_platform_run.py": "runs every binary under Wine and qemu",
-    "tests/export/runtime/test_runtime_sanitizer.py": "an AddressSanitizer/UBSan build",
-    "tests/reliability/test_call_sequence_fuzz.py": "a call-sequence fuzzer",
-    "tests/reliability/test_call_sequence_fuzz_fmi3.py": "a call-sequence fuzzer",
-    "tests/reliability/test_sweep_sigkill.py": "kills sweeps at random moments",
-    "tests/test_validity_property.py": "random draws of every method",
-    "tests/export/test_object_cache.py": "compiles the FMUs twice",
+#: The files of the quick tier: each package's unit tests.
+QUICK = {
+    # the core flow
+    "tests/test_closedform.py", "tests/test_mounts.py", "tests/test_excitation.py",
+    "tests/test_estimate.py", "tests/test_fmu_loading.py", "tests/test_report.py",
+    "tests/test_validity.py", "tests/test_experiment.py", "tests/test_layout.py",
+    "tests/test_docs.py",
+    # the studies
+    "tests/test_static.py", "tests/test_twomass.py", "tests/test_measured.py",
+    "tests/test_fit.py",
+    # the exporter and its runtime
+    "tests/export/test_structure.py", "tests/export/test_frontend.py",
+    "tests/export/test_transfer.py", "tests/export/test_fmus.py",
+    # co-simulation
+    "tests/cosim/test_cosim_assembly.py", "tests/cosim/test_cosim_master.py",
+    "tests/cosim/test_cosim_ssp.py", "tests/cosim/test_sources.py",
+    # the library, the interfaces, the references, the platforms
+    "tests/modelica/test_library.py", "tests/interop/test_interop_docs.py",
+    "tests/interop/test_generic_importer.py", "tests/regression/test_references.py",
+    "tests/platforms/test_platform_binaries.py",
 }
 #: One FMU of every kind (force element, quarter car, body, source, two-mass car, rig).
 FMUS = {"SeriesMount", "QuarterCarSeries", "Body", "BaseExcitation",
@@ -65,7 +75,7 @@ def _words(value):
 
 def _in_quick_tier(item, names) -> bool:
     rel = Path(str(item.fspath)).resolve().relative_to(REPO).as_posix()
-    if rel in LEFT_OUT or item.get_closest_marker("slow"):
+    if rel not in QUICK or item.get_closest_marker("slow"):
         return False
     callspec = getattr(item, "callspec", None)
     if callspec is None:

@@ -59,7 +59,10 @@ def _slug(heading: str) -> str:
 
 
 def _anchors(path: Path) -> set:
-    text = _FENCE.sub("", path.read_text())
+    text = path.read_text()
+    if path == DOCS / "cli.md":                 # filled from the parsers at build time
+        text += "\n" + cli_reference.render()
+    text = _FENCE.sub("", text)
     return {_slug(m) for m in re.findall(r"^#+\s+(.*)$", text, re.M)}
 
 
