@@ -7,9 +7,18 @@ option added, renamed or removed changes the page on the next build.
 from __future__ import annotations
 
 import argparse
+import re
 
 
 def _cell(text) -> str:
+    """Plain text as a table cell: one line, Markdown's own characters escaped."""
+    text = " ".join(("" if text is None else str(text)).split())
+    text = text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
+    return re.sub(r"([\\`*_\[\]|])", r"\\\1", text)
+
+
+def _code(text) -> str:
+    """Text for a code span in a table cell: one line, the table's pipes escaped."""
     return " ".join(str(text).split()).replace("|", "\\|")
 
 
@@ -60,7 +69,7 @@ def _section(title: str, parser: argparse.ArgumentParser, level: int) -> list:
     args = arguments(parser)
     if args:
         lines += ["| argument | what | default |", "|---|---|---|"]
-        lines += [f"| `{_cell(n)}` | {_cell(h)} | {'' if d == '' else f'`{_cell(d)}`'} |"
+        lines += [f"| `{_code(n)}` | {_cell(h)} | {'' if d == '' else f'`{_code(d)}`'} |"
                   for n, h, d in args]
         lines.append("")
     return lines
@@ -79,7 +88,7 @@ def render(parser: argparse.ArgumentParser | None = None) -> str:
     top = [a for a in arguments(parser)]
     if top:
         lines += ["## python -m mountfmi", "", "| argument | what | default |", "|---|---|---|"]
-        lines += [f"| `{_cell(n)}` | {_cell(h)} | {'' if d == '' else f'`{_cell(d)}`'} |"
+        lines += [f"| `{_code(n)}` | {_cell(h)} | {'' if d == '' else f'`{_code(d)}`'} |"
                   for n, h, d in top]
         lines.append("")
     for verb, sub in subs.items():

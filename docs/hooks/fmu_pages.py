@@ -51,9 +51,11 @@ def models(fmu_dir: Path) -> list[str]:
     return sorted(set(m.get("models", {})) | set(m.get("fmi3_models", {})))
 
 
-def _cell(x) -> str:
-    text = "" if x is None else str(x)
-    return text.replace("|", "\\|").replace("\n", " ")
+def _cell(text) -> str:
+    """Plain text as a table cell: one line, Markdown's own characters escaped."""
+    text = " ".join(("" if text is None else str(text)).split())
+    text = text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
+    return re.sub(r"([\\`*_\[\]|])", r"\\\1", text)
 
 
 def _number(x) -> str:
