@@ -2,8 +2,10 @@
 
 A standard linear solid (Zener) mount — a spring K beside a Maxwell branch, a spring Kd
 in series with a damper C, so k(s) = K + Kd C s / (Kd + C s) — is three Modelica
-classes and nothing else: the mount (extending `MountFMI.Interfaces.PartialMount`), its
-force-element wrapper and its quarter car, each declaring what it is with
+classes and nothing else, the files of `examples/new_mount/`: the mount
+(`Mounts/StandardLinearSolid.mo`, extending `MountFMI.Interfaces.PartialMount`), its
+force-element wrapper (`FMUs/StandardLinearSolidMount.mo`) and its quarter car
+(`FMUs/QuarterCarSLS.mo`), the wrappers declaring what they are with
 `__MountFMI(mount="sls", role=...)`. They go into a copy of the library (each added to
 its folder's `package.order`), and
 
@@ -33,72 +35,9 @@ from _example import main, require, setup
 from mountfmi import data, mounts
 from mountfmi.experiment import tolerance_of, transmissibility
 
-MOUNT = '''within MountFMI.Mounts;
-model StandardLinearSolid "Standard linear solid: spring K beside a Maxwell branch (spring Kd in series with damper C)"
-  extends MountFMI.Interfaces.PartialMount;
-  parameter Real K(unit="N/m", min=0) = 12000 "Spring beside the Maxwell branch";
-  parameter Real Kd(unit="N/m", min=0) = 9000 "Spring of the Maxwell branch";
-  parameter Real C(unit="N.s/m", min=0) = 1200 "Damper of the Maxwell branch";
-  MountFMI.Components.Spring springK(c=K) "Spring K between base and body";
-  MountFMI.Components.MaxwellBranch branch(c=Kd, d=C) "Maxwell branch between base and body";
-equation
-  connect(flange_a, springK.flange_a);
-  connect(springK.flange_b, flange_b);
-  connect(flange_a, branch.flange_a);
-  connect(branch.flange_b, flange_b);
-end StandardLinearSolid;
-'''
-PARAMETERS = '''  parameter Real K(unit="N/m", min=0) = 12000 "Spring beside the Maxwell branch";
-  parameter Real Kd(unit="N/m", min=0) = 9000 "Spring of the Maxwell branch";
-  parameter Real C(unit="N.s/m", min=0) = 1200 "Damper of the Maxwell branch";'''
-FORCE_ELEMENT = f'''within MountFMI.FMUs;
-model StandardLinearSolidMount "Standard linear solid mount as a force element: flange motion in, forces out"
-{PARAMETERS}
-  input Real s_a(unit="m") "Position of the base flange";
-  input Real v_a(unit="m/s") "Velocity of the base flange, der(s_a)";
-  input Real s_b(unit="m") "Position of the body flange";
-  input Real v_b(unit="m/s") "Velocity of the body flange, der(s_b)";
-  output Real f_a(unit="N") "Force the mount applies to the base";
-  output Real f_b(unit="N") "Force the mount applies to the body";
-  MountFMI.Mounts.StandardLinearSolid mount(K=K, Kd=Kd, C=C) "The mount";
-  MountFMI.Sources.Position base "Moves the base flange to s_a";
-  MountFMI.Sources.Position body "Moves the body flange to s_b";
-equation
-  base.s_ref = s_a;
-  body.s_ref = s_b;
-  connect(base.flange, mount.flange_a);
-  connect(mount.flange_b, body.flange);
-  f_a = -mount.flange_a.f;
-  f_b = -mount.flange_b.f;
-  annotation(__MountFMI(mount="sls", role="forceElement", inputDerivatives(s_a = v_a, s_b = v_b)),
-    experiment(StartTime=0, StopTime=10, Tolerance=1e-8, Interval=0.001));
-end StandardLinearSolidMount;
-'''
-QUARTER_CAR = f'''within MountFMI.FMUs;
-model QuarterCarSLS "Quarter car with the standard linear solid mount: road motion in, body motion out"
-  parameter Real M(unit="kg", min=0) = 250 "Sprung (body) mass";
-{PARAMETERS}
-  input Real s_base(unit="m") "Road (base) position";
-  input Real v_base(unit="m/s") "Road (base) velocity, der(s_base)";
-  output Real s_body(unit="m") "Body position";
-  output Real v_body(unit="m/s") "Body velocity";
-  output Real a_body(unit="m/s2") "Body acceleration";
-  output Real f_mount(unit="N") "Force the mount applies to the body";
-  MountFMI.Vehicles.QuarterCar car(M=M, redeclare model Mount = MountFMI.Mounts.StandardLinearSolid(K=K, Kd=Kd, C=C)) "Quarter car";
-  MountFMI.Sources.Position road "Moves the base of the mount to s_base";
-equation
-  road.s_ref = s_base;
-  connect(road.flange, car.flange_base);
-  s_body = car.body.s;
-  v_body = car.body.v;
-  a_body = car.body.a;
-  f_mount = car.f_body;
-  annotation(__MountFMI(mount="sls", role="quarterCar", inputDerivatives(s_base = v_base)),
-    experiment(StartTime=0, StopTime=10, Tolerance=1e-8, Interval=0.001));
-end QuarterCarSLS;
-'''
-CLASSES = {"Mounts": {"StandardLinearSolid": MOUNT},
-           "FMUs": {"StandardLinearSolidMount": FORCE_ELEMENT, "QuarterCarSLS": QUARTER_CAR}}
+#: The three classes, as a user writes them: examples/new_mount/<package>/<class>.mo
+#: (the handbook's page of this example shows them too).
+SHOWN_FILES = ("new_mount/*/*.mo",)
 
 
 def T_by_hand(f_hz, M, K, Kd, C):
@@ -113,13 +52,12 @@ def run():
     with tempfile.TemporaryDirectory() as tmp:
         library, fmus = Path(tmp) / "MountFMI", Path(tmp) / "fmus"
         shutil.copytree(data.modelica_library(), library)
-        for package, classes in CLASSES.items():
-            order = library / package / "package.order"
-            names = order.read_text().split()
-            for name, text in classes.items():
-                (library / package / f"{name}.mo").write_text(text)
-                names.append(name)
-            order.write_text("\n".join(names) + "\n")
+        here = Path(__file__).resolve().parent
+        for source in sorted(p for pattern in SHOWN_FILES for p in here.glob(pattern)):
+            package = library / source.parent.name
+            shutil.copy(source, package / source.name)
+            order = package / "package.order"
+            order.write_text(order.read_text().rstrip("\n") + f"\n{source.stem}\n")
         build = [sys.executable, "-m", "mountfmi", "build", "StandardLinearSolidMount",
                  "QuarterCarSLS", "Body", "BaseExcitation", "--library", str(library),
                  "--out", str(fmus), "--fmi", "2", "--platforms", "host"]

@@ -1,10 +1,11 @@
 """Adding a mount is writing Modelica: the README's "Adding a mount", end to end.
 
 A copy of the repository (its git files) gets two mounts it does not contain, written
-here as Modelica text only:
+as Modelica text only:
 
 * "sls", a standard linear solid (Zener) mount: a spring K beside a Maxwell branch (spring
-  Kd in series with damper C), k(s) = K + Kd C s / (Kd + C s);
+  Kd in series with damper C), k(s) = K + Kd C s / (Kd + C s) -- the three classes of
+  examples/new_mount/, which the handbook's example builds too;
 * "hardening", a progressive spring f = K (z + z^3 / d0^2) beside a damper C: not linear.
 
 Then the documented commands run in the copy -- `python -m mountfmi build` (the full build,
@@ -38,23 +39,6 @@ pytestmark = pytest.mark.slow
 REPO = Path(__file__).resolve().parents[1]
 
 INFO = 'annotation(Documentation(info="<html>\n<p>{}</p>\n</html>"));'
-
-SLS_MOUNT = '''within MountFMI.Mounts;
-model StandardLinearSolid "Standard linear solid: spring K beside a Maxwell branch (spring Kd in series with damper C)"
-  extends MountFMI.Interfaces.PartialMount;
-  parameter Real K(unit="N/m", min=0) = 12000 "Spring beside the Maxwell branch";
-  parameter Real Kd(unit="N/m", min=0) = 9000 "Spring of the Maxwell branch";
-  parameter Real C(unit="N.s/m", min=0) = 1200 "Damper of the Maxwell branch";
-  MountFMI.Components.Spring springK(c=K) "Spring K between base and body";
-  MountFMI.Components.MaxwellBranch branch(c=Kd, d=C) "Maxwell branch between base and body";
-equation
-  connect(flange_a, springK.flange_a);
-  connect(springK.flange_b, flange_b);
-  connect(flange_a, branch.flange_a);
-  connect(branch.flange_b, flange_b);
-  ''' + INFO.format("A Zener element: k(s) = K + Kd C s / (Kd + C s).") + '''
-end StandardLinearSolid;
-'''
 
 HARDENING_SPRING = '''within MountFMI.Components;
 model HardeningSpring "Progressive 1D translational spring, f = c (s_rel + s_rel^3/d0^2)"
@@ -138,23 +122,25 @@ equation
 end {cls};
 '''
 
-SLS_PARAMS = '''  parameter Real K(unit="N/m", min=0) = 12000 "Spring beside the Maxwell branch";
-  parameter Real Kd(unit="N/m", min=0) = 9000 "Spring of the Maxwell branch";
-  parameter Real C(unit="N.s/m", min=0) = 1200 "Damper of the Maxwell branch";'''
 HARDENING_PARAMS = '''  parameter Real K(unit="N/m", min=0) = 16000 "Spring stiffness at rest";
   parameter Real C(unit="N.s/m", min=0) = 1000 "Damper coefficient";
   parameter Real d0(unit="m", min=0) = 0.02 "Progression length of the spring";'''
 
+#: The standard linear solid mount is the handbook's example of a new mount: its three
+#: classes are the files of examples/new_mount/, read from there.
+NEW_MOUNT = REPO / "examples" / "new_mount"
+
+
+def _example(package: str, cls: str) -> tuple:
+    return cls, (NEW_MOUNT / package / f"{cls}.mo").read_text()
+
+
 CLASSES = {   # package -> [(class, text)]
     "Components": [("HardeningSpring", HARDENING_SPRING)],
-    "Mounts": [("StandardLinearSolid", SLS_MOUNT), ("HardeningMount", HARDENING_MOUNT)],
+    "Mounts": [_example("Mounts", "StandardLinearSolid"), ("HardeningMount", HARDENING_MOUNT)],
     "FMUs": [
-        ("StandardLinearSolidMount", FORCE_ELEMENT.format(
-            cls="StandardLinearSolidMount", title="Standard linear solid mount", params=SLS_PARAMS,
-            mount_cls="StandardLinearSolid", binding="K=K, Kd=Kd, C=C", mount="sls")),
-        ("QuarterCarSLS", QUARTER_CAR.format(
-            cls="QuarterCarSLS", title="standard linear solid mount", params=SLS_PARAMS,
-            mount_cls="StandardLinearSolid", binding="K=K, Kd=Kd, C=C", mount="sls")),
+        _example("FMUs", "StandardLinearSolidMount"),
+        _example("FMUs", "QuarterCarSLS"),
         ("HardeningMount", FORCE_ELEMENT.format(
             cls="HardeningMount", title="Hardening mount", params=HARDENING_PARAMS,
             mount_cls="HardeningMount", binding="K=K, C=C, d0=d0", mount="hardening")),

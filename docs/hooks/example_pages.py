@@ -53,7 +53,25 @@ def render(script: Path) -> str:
         lines += [f"!!! note \"No figure in this build\"\n    Run `python examples/{script.name}` "
                   "(or `python examples/run_all.py`) and build again to see it here.", ""]
     lines += ["## The script", "", "```python", text.rstrip(), "```", ""]
+    for path in shown_files(script):
+        rel = path.relative_to(EXAMPLES).as_posix()
+        lines += [f"### `examples/{rel}`", "", f"```{LANGUAGES.get(path.suffix, 'text')}",
+                  path.read_text().rstrip(), "```", ""]
     return "\n".join(lines)
+
+
+#: Code-block languages of the files an example shows besides its script.
+LANGUAGES = {".mo": "modelica", ".py": "python", ".csv": "text"}
+
+
+def shown_files(script: Path) -> list[Path]:
+    """The files an example names in its SHOWN_FILES (globs relative to examples/)."""
+    for node in ast.parse(script.read_text()).body:
+        if (isinstance(node, ast.Assign) and any(getattr(t, "id", None) == "SHOWN_FILES"
+                                                 for t in node.targets)):
+            patterns = ast.literal_eval(node.value)
+            return sorted(p for pattern in patterns for p in EXAMPLES.glob(pattern))
+    return []
 
 
 def index() -> str:
