@@ -52,7 +52,8 @@ def render(script: Path) -> str:
     else:
         lines += [f"!!! note \"No figure in this build\"\n    Run `python examples/{script.name}` "
                   "(or `python examples/run_all.py`) and build again to see it here.", ""]
-    lines += ["## The script", "", "```python", text.rstrip(), "```", ""]
+    lines += ["## The script", "", "(its docstring is the text above)", "", "```python",
+              _without_docstring(text), "```", ""]
     for path in shown_files(script):
         rel = path.relative_to(EXAMPLES).as_posix()
         lines += [f"### `examples/{rel}`", "", f"```{LANGUAGES.get(path.suffix, 'text')}",
@@ -72,6 +73,14 @@ def shown_files(script: Path) -> list[Path]:
             patterns = ast.literal_eval(node.value)
             return sorted(p for pattern in patterns for p in EXAMPLES.glob(pattern))
     return []
+
+
+def _without_docstring(text: str) -> str:
+    body = ast.parse(text).body
+    if body and isinstance(body[0], ast.Expr) and isinstance(getattr(body[0], "value", None),
+                                                             ast.Constant):
+        text = "\n".join(text.splitlines()[body[0].end_lineno:])
+    return text.strip()
 
 
 def index() -> str:
