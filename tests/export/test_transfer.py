@@ -137,6 +137,7 @@ def test_checked_in_manifest_carries_the_derived_forms(derived):
             assert entry["linear"] is True and entry["transfer"] == d.transfer, (key, ident)
 
 
+@pytest.mark.slow
 def test_derived_text_does_not_depend_on_the_hash_seed():
     code = ("import json;from mountfmi.export import frontend, package, structure, transfer;"
             "t=frontend.load_library(package.DEFAULT_LIBRARY);"
