@@ -19,7 +19,7 @@ from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 from matplotlib.figure import Figure
 
-from _example import main, require, setup
+from _example import main, phasor, require, setup
 
 from mountfmi import data, mounts
 
@@ -70,15 +70,6 @@ def simulate(h, derivatives):
     return t, s_body
 
 
-def phasor(t, y, periods=4):
-    """Complex amplitude of the F_HZ component over the last whole periods."""
-    keep = t >= t[-1] - periods / F_HZ
-    w = 2 * np.pi * F_HZ * t[keep]
-    basis = np.column_stack([np.sin(w), np.cos(w), np.ones_like(w)])
-    a, b, _ = np.linalg.lstsq(basis, y[keep], rcond=None)[0]
-    return complex(a, b)          # a sin + b cos = Im((a + j b) e^{j w t})
-
-
 def run():
     png, _ = setup(__file__, __doc__)
     series = mounts.get("series")
@@ -89,7 +80,7 @@ def run():
         errors[derivatives] = []
         for h in steps:
             t, s = simulate(h, derivatives)
-            T = phasor(t, s) / AMP          # the road is AMP sin(w t): phasor AMP
+            T = phasor(t, s, F_HZ) / AMP          # the road is AMP sin(w t): phasor AMP
             errors[derivatives].append(abs(T / exact - 1))
             print(f"h = {h * 1e3:.0f} ms, input derivatives {derivatives}: "
                   f"|T| = {abs(T):.6f} (exact {abs(exact):.6f}), error {errors[derivatives][-1]:.2e}")

@@ -20,7 +20,7 @@ import numpy as np
 from fmpy.ssp.simulation import simulate_ssp
 from matplotlib.figure import Figure
 
-from _example import main, require, setup
+from _example import main, phasor, require, setup
 
 from mountfmi import data, mounts
 from mountfmi.cosim import quarter_car, simulate
@@ -29,15 +29,6 @@ from mountfmi.excitation import Sine
 
 F_HZ, AMP, STOP = 2.0, 0.01, 6.0
 PARAMS = {"M": 250.0, "K": 16000.0, "C": 1000.0, "Kd": 4000.0}
-
-
-def phasor(t, y, periods=4):
-    """Complex amplitude (sine convention) of the F_HZ component over the last periods."""
-    keep = t >= t[-1] - periods / F_HZ
-    w = 2 * np.pi * F_HZ * t[keep]
-    a, b, _ = np.linalg.lstsq(np.column_stack([np.sin(w), np.cos(w), np.ones_like(w)]),
-                              y[keep], rcond=None)[0]
-    return complex(a, b)
 
 
 def run():
@@ -53,7 +44,7 @@ def run():
             ref = simulate_ssp(str(ssp), stop_time=STOP, step_size=h,
                                parameter_set=parameter_set(ssp))
             t = ref["time"] + h          # fmpy labels the values after a step with its start
-            T = phasor(t, ref["body.s"]) / AMP
+            T = phasor(t, ref["body.s"], F_HZ) / AMP
             errors.append(abs(T / exact - 1))
             runs[h] = (t, ref["body.s"])
             print(f"fmpy.ssp, h = {h * 1e3:.0f} ms: |T| = {abs(T):.5f} (exact {abs(exact):.5f}), "
@@ -65,7 +56,7 @@ def run():
         n = len(runs[h][1])
         gap = np.max(np.abs(same["body.s"][1:n + 1] - runs[h][1]))
         best = simulate(read_ssp(ssp), STOP, ["body.s"], step=h, extrapolation="max")
-        T_best = phasor(np.asarray(best.t), np.asarray(best["body.s"])) / AMP
+        T_best = phasor(np.asarray(best.t), np.asarray(best["body.s"]), F_HZ) / AMP
         best_error = abs(T_best / exact - 1)
         print(f"master, extrapolation max, h = 1 ms: error {best_error:.2e}")
 

@@ -11,6 +11,8 @@ import argparse
 import sys
 from pathlib import Path
 
+import numpy as np
+
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parent
 
@@ -46,3 +48,15 @@ def main(run) -> None:
     except ExampleFailed as exc:
         print(f"{Path(sys.argv[0]).name}: FAILED: {exc}", file=sys.stderr)
         sys.exit(1)
+
+
+def phasor(t, y, f_hz: float, periods: int = 4) -> complex:
+    """Complex amplitude of the f_hz component of y over its last whole periods, by least
+    squares with an offset: y ~ a sin(w t) + b cos(w t) + c gives a + j b, so that the
+    steady state is Im((a + j b) e^{j w t}) and a sine input of amplitude A has A."""
+    t, y = np.asarray(t, float), np.asarray(y, float)
+    keep = t >= t[-1] - periods / f_hz
+    w = 2 * np.pi * f_hz * t[keep]
+    basis = np.column_stack([np.sin(w), np.cos(w), np.ones_like(w)])
+    a, b, _ = np.linalg.lstsq(basis, y[keep], rcond=None)[0]
+    return complex(a, b)

@@ -192,3 +192,30 @@ def test_a_broken_link_is_found(tmp_path):
     page.write_text("# Title\n\n[gone](nowhere.md) and [ok](#title) and `[not](a-link.md)`\n")
     assert list(_links(page)) == ["nowhere.md", "#title"]
     assert _anchors(page) == {"title"}
+
+
+# ------------------------------------------------------------------ examples
+
+def test_an_example_whose_check_fails_exits_1_naming_it(tmp_path):
+    """The examples fail loudly: a failed `require` is one line on stderr and exit 1."""
+    import subprocess
+    script = tmp_path / "99_wrong.py"
+    script.write_text(f"import sys; sys.path.insert(0, {str(REPO / 'examples')!r})\n"
+                      "from _example import main, require, setup\n"
+                      "def run():\n"
+                      "    png, _ = setup(__file__, 'A wrong example.')\n"
+                      "    require(1 + 1 == 3, 'one and one make three')\n"
+                      "main(run)\n")
+    done = subprocess.run([sys.executable, str(script), "--out", str(tmp_path)],
+                          capture_output=True, text=True)
+    assert done.returncode == 1
+    assert done.stderr.strip() == "99_wrong.py: FAILED: one and one make three"
+
+
+def test_every_example_has_a_title_and_checks_itself():
+    scripts = example_pages.scripts()
+    assert len(scripts) >= 6
+    for script in scripts:
+        text = script.read_text()
+        assert example_pages.title(script) != script.stem, script.name
+        assert "require(" in text and "main(run)" in text, script.name
