@@ -173,7 +173,7 @@ def _links(path: Path):
         yield target
 
 
-@pytest.mark.parametrize("path", [REPO / "README.md", *_pages()],
+@pytest.mark.parametrize("path", [REPO / "README.md", REPO / "benchmarks" / "README.md", *_pages()],
                          ids=lambda p: p.relative_to(REPO).as_posix())
 def test_relative_links_resolve(path):
     generated = _generated()
