@@ -31,9 +31,8 @@ import example_pages  # noqa: E402
 import fmu_pages  # noqa: E402
 
 README_LINES = 80
-#: Verbs the README and the handbook already document and another branch adds (issue
-#: #24: the release verb and --version); drop each once the parser has it.
-COMING = {"release", "--version"}
+#: Options that end the parse (argparse exits after printing): not parsed as commands.
+COMING = {"--version"}
 _LINK = re.compile(r"!?\[[^\]]*\]\(([^)\s]+)(?:\s+\"[^\"]*\")?\)")
 _FENCE = re.compile(r"```[a-z]*\n(.*?)```", re.S)
 
