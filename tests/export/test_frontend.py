@@ -1,4 +1,6 @@
 """The pymoca front end and its pinned workaround for the modifier-scoping bug."""
+import re
+
 import pytest
 
 from mountfmi.export import frontend
@@ -106,3 +108,105 @@ def test_bad_table_declaration(make_library, table, msg):
     lib = make_library({"package.mo": TABLE_MODEL.replace("{table}", table)})
     with pytest.raises(frontend.ModelicaError, match=msg):
         frontend.flatten(frontend.load_library(lib), "L.M")
+
+
+FINAL = """
+package L "t"
+  model Spring
+    parameter Real c = 1;
+    parameter Real s_rel0 = 0 "unstretched length";
+    Real x(start = 0);
+  equation
+    der(x) = -c*(x - s_rel0);
+  end Spring;
+  model M
+    parameter Real K = 3;
+    Spring a(c=K, final s_rel0=0.5);
+    Spring b(c=K);
+  protected
+    parameter Real hidden = 2 "protected: not for importers";
+  equation
+    assert(hidden > 0, "hidden > 0");
+  end M;
+end L;
+"""
+
+
+def test_final_modifiers_and_protected_parameters_are_not_settable(make_library):
+    """pymoca 0.12 drops `final` from modifiers; the front end keeps it, and the
+    exporter makes final and protected parameters calculated ones, as a Modelica tool
+    keeps them off the interface."""
+    from mountfmi.export import structure
+    tree = frontend.load_library(make_library({"package.mo": FINAL}))
+    m = frontend.flatten(tree, "L.M")
+    assert m.variables["a.s_rel0"].final and m.variables["a.s_rel0"].binding == 0.5
+    assert not m.variables["b.s_rel0"].final
+    assert m.variables["hidden"].protected and not m.variables["K"].protected
+    e = structure.reduce(m)
+    assert sorted(v.name for v in e.parameters) == ["K", "b.s_rel0"]
+    calculated = {v.name for v, _ in e.locals if v.kind == "parameter"}
+    assert {"a.s_rel0", "hidden", "a.c", "b.c"} <= calculated
+
+
+FUNCTION = """
+package L "t"
+  function chain "x[i] = a x[i-1] + 1, x[0] = x0"
+    input Real x0;
+    input Real a;
+    input Integer n;
+    output Real x[n];
+  protected
+    Real prev;
+  algorithm
+    prev := x0;
+    for i in 1:n loop
+      x[i] := a*prev + 1;
+      prev := x[i];
+    end for;
+  end chain;
+  model M
+    constant Integer n = 4;
+    parameter Real x0 = 2;
+    parameter Real a = 3;
+    parameter Real x[n] = chain(x0, a, n);
+    output Real y;
+  equation
+    y = x[n]*time;
+  end M;
+end L;
+"""
+
+
+def test_a_function_with_an_algorithm_returns_an_array(make_library):
+    """A binding by a function call: the algorithm runs on the CasADi symbols (the form
+    BaseRoad's generator states take), the same values as the recursion by hand."""
+    import casadi as ca
+    from mountfmi.export import structure
+    tree = frontend.load_library(make_library({"package.mo": FUNCTION}))
+    e = structure.reduce(frontend.flatten(tree, "L.M"))
+    xs = [ex for v, ex in e.locals if v.name.startswith("x[")]
+    f = ca.Function("f", [e.p], [ca.vertcat(*xs)])
+    values = [float(v) for v in f([2.0, 3.0]).full().ravel()]
+    assert values == [7.0, 22.0, 67.0, 202.0]
+
+
+@pytest.mark.parametrize("body, says", [
+    ("  algorithm\n    x[2] := x[1];\n", "x[1] is used before it is assigned"),
+    ("  algorithm\n    while true loop\n    end while;\n", "unsupported statement WhileStatement"),
+    ("  algorithm\n    x0 := 1;\n", "the input x0 cannot be assigned"),
+])
+def test_function_errors_name_the_function(make_library, body, says):
+    text = FUNCTION.replace(
+        "  protected\n    Real prev;\n  algorithm\n    prev := x0;\n    for i in 1:n loop\n"
+        "      x[i] := a*prev + 1;\n      prev := x[i];\n    end for;\n", body)
+    assert text != FUNCTION
+    tree = frontend.load_library(make_library({"package.mo": text}))
+    with pytest.raises(frontend.ModelicaError, match="function L.chain: " + re.escape(says)):
+        frontend.flatten(tree, "L.M")
+
+
+def test_a_function_call_needs_its_arguments(make_library):
+    tree = frontend.load_library(make_library({"package.mo": FUNCTION.replace(
+        "chain(x0, a, n)", "chain(x0, n)")}))
+    with pytest.raises(frontend.ModelicaError, match="function L.chain takes 3 arguments"):
+        frontend.flatten(tree, "L.M")

@@ -25,7 +25,7 @@ protected
   // the sources' one pass of values and output derivatives merges anyway)
   parameter Real w[n](each unit="rad/s") = {2*pi*((k_min + i - 1)*dn*speed*max(0, min(1, k_max - k_min + 2 - i))) for i in 1:n} "Angular frequencies of the lines, 2 pi k dn speed with k = k_min + i - 1 (0 past the last line)";
   parameter Real A[n](each unit="m") = {sign(w[i])*B*(k_min + i - 1)^mh for i in 1:n} "Displacement amplitudes of the lines, sqrt(2 Gd(k dn) dn) (0 past the last line)";
-  parameter Real x[n](each unit="1") = cat(1, {mod(16807*x0, M_lcg)}, {mod(16807*x[i - 1], M_lcg) for i in 2:n}) "States x_1..x_n of the Park-Miller generator: line i has the phase x_i (2 pi / M)";
+  parameter Real x[n](each unit="1") = MountFMI.Sources.parkMillerStates(x0, n) "States x_1..x_n of the Park-Miller generator: line i has the phase x_i (2 pi / M)";
   Real th[n](each unit="rad") "Phase angles of the lines, w tau + phi, the phase phi = x (2 pi / M) (0 past the last line)";
 equation
   assert(road_class >= 1 and road_class <= 8 and road_class == floor(road_class), "road_class must be an integer 1..8 (the ISO 8608 classes A..H)");

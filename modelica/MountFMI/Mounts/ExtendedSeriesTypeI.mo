@@ -5,7 +5,7 @@ model ExtendedSeriesTypeI "Extended series mount, type I: body - (spring K paral
   parameter Real C(unit="N.s/m", quantity="TranslationalDampingConstant", min=0) = 1000 "Main damper coefficient";
   parameter Real Cd(unit="N.s/m", quantity="TranslationalDampingConstant", min=0) = 1000 "Sub-mount damper coefficient, parallel to the main spring";
   Real s_node(unit="m", quantity="Length") "Position of the internal massless node, xd";
-  MountFMI.Components.Spring springK(c=K) "Main spring K between node and body";
+  MountFMI.Components.Spring springK(c=K, final s_rel0=0) "Main spring K between node and body";
   MountFMI.Components.Damper damperCd(d=Cd) "Sub-mount damper Cd between node and body, parallel to K";
   MountFMI.Components.Damper damperC(d=C) "Main damper C between base and node";
 equation

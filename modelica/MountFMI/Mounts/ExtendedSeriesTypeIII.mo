@@ -6,10 +6,10 @@ model ExtendedSeriesTypeIII "Extended series mount, type III (new topology): bod
   parameter Real Cd(unit="N.s/m", quantity="TranslationalDampingConstant", min=0) = 1000 "Sub-mount damper coefficient, parallel to the main spring";
   parameter Real Kd(unit="N/m", quantity="TranslationalSpringConstant", min=0) = 8000 "Sub-mount spring stiffness, parallel to the main damper";
   Real s_node(unit="m", quantity="Length") "Position of the internal massless node, xd";
-  MountFMI.Components.Spring springK(c=K) "Main spring K between node and body";
+  MountFMI.Components.Spring springK(c=K, final s_rel0=0) "Main spring K between node and body";
   MountFMI.Components.Damper damperCd(d=Cd) "Sub-mount damper Cd between node and body, parallel to K";
   MountFMI.Components.Damper damperC(d=C) "Main damper C between base and node";
-  MountFMI.Components.Spring springKd(c=Kd) "Sub-mount spring Kd between base and node, parallel to C";
+  MountFMI.Components.Spring springKd(c=Kd, final s_rel0=0) "Sub-mount spring Kd between base and node, parallel to C";
 equation
   assert(K > 0, "K > 0 required: the main spring stiffness must be positive");
   assert(C > 0, "C > 0 required: the main damper coefficient must be positive");

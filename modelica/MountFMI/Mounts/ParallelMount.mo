@@ -3,7 +3,7 @@ model ParallelMount "Conventional mount: main spring K and main damper C side by
   extends MountFMI.Interfaces.PartialMount;
   parameter Real K(unit="N/m", quantity="TranslationalSpringConstant", min=0) = 16000 "Main spring stiffness";
   parameter Real C(unit="N.s/m", quantity="TranslationalDampingConstant", min=0) = 1000 "Main damper coefficient";
-  MountFMI.Components.Spring springK(c=K) "Main spring K between base and body";
+  MountFMI.Components.Spring springK(c=K, final s_rel0=0) "Main spring K between base and body";
   MountFMI.Components.Damper damperC(d=C) "Main damper C between base and body";
 equation
   assert(K > 0, "K > 0 required: the main spring stiffness must be positive");

@@ -9,7 +9,7 @@ model PronyPad "Viscoelastic isolation pad: spring k_inf in parallel with three 
   parameter Real tau_2(unit="s", quantity="Time", min=0) = 0.003984 "Relaxation time d_2/c_2 of Maxwell branch 2";
   parameter Real g_3(unit="1", min=0) = 2.040 "Spring of Maxwell branch 3 as a fraction of k_pad";
   parameter Real tau_3(unit="s", quantity="Time", min=0) = 0.0006665 "Relaxation time d_3/c_3 of Maxwell branch 3";
-  MountFMI.Components.Spring springInf(c=k_pad*g_inf) "Long-term spring k_inf = g_inf k_pad";
+  MountFMI.Components.Spring springInf(c=k_pad*g_inf, final s_rel0=0) "Long-term spring k_inf = g_inf k_pad";
   MountFMI.Components.MaxwellBranch branch1(c=k_pad*g_1, d=k_pad*g_1*tau_1) "Maxwell branch 1 (slowest)";
   MountFMI.Components.MaxwellBranch branch2(c=k_pad*g_2, d=k_pad*g_2*tau_2) "Maxwell branch 2";
   MountFMI.Components.MaxwellBranch branch3(c=k_pad*g_3, d=k_pad*g_3*tau_3) "Maxwell branch 3 (fastest)";

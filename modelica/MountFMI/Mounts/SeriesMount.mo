@@ -4,7 +4,7 @@ model SeriesMount "Series mount (proposed): body - spring K - massless node - da
   parameter Real K(unit="N/m", quantity="TranslationalSpringConstant", min=0) = 16000 "Main spring stiffness";
   parameter Real C(unit="N.s/m", quantity="TranslationalDampingConstant", min=0) = 1000 "Main damper coefficient";
   Real s_node(unit="m", quantity="Length") "Position of the internal massless node between spring and damper, xd";
-  MountFMI.Components.Spring springK(c=K) "Main spring K between node and body";
+  MountFMI.Components.Spring springK(c=K, final s_rel0=0) "Main spring K between node and body";
   MountFMI.Components.Damper damperC(d=C) "Main damper C between base and node";
 equation
   assert(K > 0, "K > 0 required: the main spring stiffness must be positive");

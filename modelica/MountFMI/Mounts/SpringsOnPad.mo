@@ -11,7 +11,7 @@ model SpringsOnPad "Test-rig suspension, series type (article Figure 7b): coil s
   parameter Real g_3(unit="1", min=0) = 2.040 "Pad: spring of Maxwell branch 3 as a fraction of k_pad";
   parameter Real tau_3(unit="s", quantity="Time", min=0) = 0.0006665 "Pad: relaxation time of Maxwell branch 3";
   Real s_node(unit="m", quantity="Length") "Position of the massless node between the pad and the springs";
-  MountFMI.Components.Spring springs(c=K) "The four coil springs as one spring K between the node and the plate";
+  MountFMI.Components.Spring springs(c=K, final s_rel0=0) "The four coil springs as one spring K between the node and the plate";
   MountFMI.Mounts.PronyPad pad(k_pad=k_pad, g_inf=g_inf, g_1=g_1, tau_1=tau_1, g_2=g_2, tau_2=tau_2, g_3=g_3, tau_3=tau_3) "Isolation pad between base and node, under the springs";
 equation
   assert(K > 0, "K > 0 required: the coil-spring stiffness must be positive");

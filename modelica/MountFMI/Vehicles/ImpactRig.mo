@@ -6,8 +6,8 @@ model ImpactRig "Impact-hammer test rig of the article (section 4): base on a so
   parameter Real d_support(unit="N.s/m", quantity="TranslationalDampingConstant", min=0) = 30 "Damping of the soft support of the base";
   replaceable model Suspension = MountFMI.Mounts.SpringsBesidePad constrainedby MountFMI.Interfaces.PartialMount "Suspension module between base and plate";
   MountFMI.Interfaces.Flange_a flange_base "Centre of the base, where the hammer strikes (connect a force source)";
-  MountFMI.Components.Fixed ground "Laboratory floor";
-  MountFMI.Components.SpringDamper support(c=k_support, d=d_support) "Soft support of the base on the floor";
+  MountFMI.Components.Fixed ground(final s0=0) "Laboratory floor";
+  MountFMI.Components.SpringDamper support(c=k_support, d=d_support, final s_rel0=0) "Soft support of the base on the floor";
   MountFMI.Components.Mass base(m=m_base) "The base (basement structure), rigid";
   Suspension suspension "Suspension module (flange_a on the base, flange_b under the plate)";
   MountFMI.Components.Mass plate(m=M) "The plate, rigid below its first bending mode at 647 Hz";

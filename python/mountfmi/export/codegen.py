@@ -3,7 +3,8 @@
 CasADi writes dependency-free C for the right-hand side, outputs, Jacobian, guards and
 start values; we add a thin wrapper with fixed-size work arrays on the stack (so the
 code has no global mutable state) and the variable table the runtime reads.  The
-ModelStructure dependencies are the structural sparsity of the same Jacobian.
+ModelStructure dependencies are the structural sparsity of the same expressions
+(`dependencies`: also those of the initial unknowns on parameters and start values).
 Everything here is deterministic: no timestamps, and the GUID is a content hash.
 """
 from __future__ import annotations
@@ -102,7 +103,7 @@ def _functions(m: ExplicitModel):
         # for the runtime's values cache: the output derivatives then cost nothing more
         funcs.append(ca.Function("mf_cas_evald", [p, t, x, u], [xdot, y, w, ca.densify(dydt)],
                                  {"cse": True}))
-    return funcs, jac_sx.sparsity()
+    return funcs
 
 
 def _wrapper(f: ca.Function, c_name: str, args: str, call_args: list[str], outs: list[str]) -> str:
@@ -378,7 +379,7 @@ def _model_c(m: ExplicitModel, identifier: str, rows: list[VariableEntry], guid:
              time_row: bool = False) -> str:
     """model.c; with time_row (FMI 3) the variable table ends with the independent
     variable `time` (MF_TIME, vr = len(rows)), which FMI 2 leaves implicit."""
-    funcs, _ = _functions(m)
+    funcs = _functions(m)
     f_targ = _table_function(m)
     # with the combined pass (sources), mf_eval and mf_dydt call it too: one generated
     # body instead of three (a third of the compile time of a many-line source)
@@ -485,25 +486,93 @@ def _model_c(m: ExplicitModel, identifier: str, rows: list[VariableEntry], guid:
     return "\n".join(out)
 
 
-def _dependencies(m: ExplicitModel, rows: list[VariableEntry], sparsity: ca.Sparsity):
-    """Map each output/derivative (vr) to the states/inputs (1-based indices) it uses."""
-    nx, nu = len(m.states), len(m.inputs)
-    dense = np.array(ca.DM(sparsity, 1)) != 0
-    state_idx = {r.index: i + 1 for i, r in enumerate(rows) if r.kind == "state"}
-    input_idx = {r.index: i + 1 for i, r in enumerate(rows) if r.kind == "input"}
-    # a table's inputs are no variables (None): the runtime fills them from time
-    cols = [state_idx[j] for j in range(nx)] + [input_idx.get(j) for j in range(nu)]
-    deps = {}
-    for i, r in enumerate(rows):
-        if r.kind == "derivative":
-            row = r.index
-        elif r.kind == "output":
-            row = nx + r.index
-        else:
-            continue
-        deps[i + 1] = sorted(cols[c] for c in range(nx + nu) if dense[row, c]
-                             and cols[c] is not None)
-    return deps
+def _structural(expr: ca.SX, columns: list[tuple[ca.SX, object]]) -> list[set]:
+    """Per element of `expr`, the keys of the columns (symbol, key) it depends on
+    structurally: the sparsity of CasADi's Jacobian, the same analysis as mf_jac's."""
+    n = expr.numel()
+    if n == 0 or not columns:
+        return [set() for _ in range(n)]
+    sp = ca.jacobian(expr, ca.vertcat(*[c for c, _ in columns])).sparsity()
+    out = [set() for _ in range(n)]
+    for r, c in zip(*sp.get_triplet()):
+        out[r].add(columns[c][1])
+    return out
+
+
+def dependencies(m: ExplicitModel, rows: list[VariableEntry], time_vr: int | None = None):
+    """(run, init): the ModelStructure dependencies, by value reference (0-based rows).
+
+    run: each output and state derivative -> the inputs and states it depends on (the
+    knowns of Continuous-Time Mode and of communication points), and time (`time_vr`,
+    FMI 3's independent variable) when it depends on it explicitly.
+    init: each initial unknown -> its knowns in Initialization Mode (FMI 2.0 2.2.8, FMI
+    3.0 2.4.8): the inputs, the variables with initial="exact" (the free parameters and
+    the states with a literal start) and time; an unknown that depends on no input lists
+    none, so an importer sees no algebraic loop at initialization through it (without
+    the attribute FMI reads "depends on every known").  The initial unknowns are the
+    outputs, the state derivatives, the calculated parameters and the states whose start
+    is an expression of parameters (these enter the others through that expression).
+    A table's inputs (filled by the runtime from the spline at the table argument, a
+    function of parameters and time) stand for what that argument depends on."""
+    vr_of = {(r.kind, r.index): vr for vr, r in enumerate(rows)}
+    nx = len(m.states)
+    exact = [i for i in range(nx) if m.state_start[i].is_constant()]
+    x_init = ca.vertcat(*[m.states[i].sym if i in exact else m.state_start[i]
+                          for i in range(nx)]) if nx else ca.SX(0, 1)
+    hidden = set(_hidden_inputs(m))
+    table_inputs = [(v.sym, ("table", v.name)) for v in m.inputs if v.name in hidden]
+    inputs = [(v.sym, vr_of[("input", i)]) for i, v in enumerate(m.inputs)
+              if v.name not in hidden]
+    states = [(m.states[i].sym, vr_of[("state", i)]) for i in range(nx)]
+    time = [(m.t, "time")]
+    params = [(v.sym, vr_of[("parameter", i)]) for i, v in enumerate(m.parameters)]
+    through_table = set()
+    if table_inputs:
+        arg = next(e for v, e in m.locals if v.name == m.table["argument"])
+        (through_table,) = _structural(arg, params + time)
+
+    def keys(found: set, knowns: set) -> list[int]:
+        if any(isinstance(k, tuple) for k in found):
+            found = (found | (through_table & knowns)) - {k for k in found
+                                                          if isinstance(k, tuple)}
+        if "time" in found:
+            found = (found - {"time"}) | ({time_vr} if time_vr is not None else set())
+        return sorted(found)
+
+    xdot = ca.vertcat(*m.derivatives) if m.derivatives else ca.SX(0, 1)
+    y = ca.vertcat(*[e for _, e in m.outputs]) if m.outputs else ca.SX(0, 1)
+    unknowns = [("derivative", i) for i in range(xdot.numel())] + \
+               [("output", i) for i in range(y.numel())]
+    run_found = _structural(ca.vertcat(xdot, y), states + inputs + table_inputs + time)
+    run = {vr_of[u]: keys(f, {"time"}) for u, f in zip(unknowns, run_found) if u in vr_of}
+
+    calc = [(i, e) for i, (v, e) in enumerate(m.locals) if v.kind == "parameter"]
+    start = [(i, m.state_start[i]) for i in range(nx) if i not in exact]
+    init_expr = ca.vertcat(ca.substitute(ca.vertcat(xdot, y), m.x, x_init) if nx
+                           else ca.vertcat(xdot, y),
+                           *[e for _, e in calc], *[e for _, e in start])
+    init_unknowns = (unknowns + [("calculatedParameter", i) for i, _ in calc]
+                     + [("state", i) for i, _ in start])
+    init_found = _structural(init_expr, inputs + [states[i] for i in exact] + params
+                             + table_inputs + time)
+    init = {vr_of[u]: keys(f, through_table) for u, f in zip(init_unknowns, init_found)
+            if u in vr_of}
+    return run, init
+
+
+def _merge_arrays(deps: dict, sizes: list[int] | None) -> dict:
+    """FMI 3: an array variable is one unknown and one known, at its first element's
+    value reference (a scalar's own): the union of its elements' dependencies."""
+    if sizes is None:
+        return deps
+    first, head = {}, 0
+    for vr, n in enumerate(sizes):
+        head = vr if n else head
+        first[vr] = head
+    out: dict[int, set] = {}
+    for vr, ds in deps.items():
+        out.setdefault(first[vr], set()).update(first.get(d, d) for d in ds)
+    return {vr: sorted(ds) for vr, ds in out.items()}
 
 
 def _units_logs_experiment(root, units: set, exp: dict) -> None:
@@ -563,7 +632,7 @@ def _catalogue_xml(iface, described: dict | None) -> None:
             ET.SubElement(part, "Coefficient", {"power": str(n - 1 - i), "value": c})
 
 
-def _model_description(m: ExplicitModel, identifier: str, rows, sparsity, guid: str,
+def _model_description(m: ExplicitModel, identifier: str, rows, guid: str,
                        sources: list[str], generation_tool: str,
                        described: dict | None = None) -> str:
     root = ET.Element("fmiModelDescription", {
@@ -630,37 +699,29 @@ def _model_description(m: ExplicitModel, identifier: str, rows, sparsity, guid: 
         order = ("declaredType", "quantity", "unit", "min", "max", "start", "derivative")
         ET.SubElement(sv, "Real", {k: real[k] for k in order if k in real})
     ms = ET.SubElement(root, "ModelStructure")
-    deps = _dependencies(m, rows, sparsity)
-    outputs = [i + 1 for i, r in enumerate(rows) if r.kind == "output"]
-    ders = [i + 1 for i, r in enumerate(rows) if r.kind == "derivative"]
+    run, init = dependencies(m, rows)   # FMI 2 indices: value reference + 1
 
-    def unknown(parent, idx, with_deps=True):
-        a = {"index": str(idx)}
-        if with_deps:
-            a["dependencies"] = " ".join(map(str, deps[idx]))
-            a["dependenciesKind"] = " ".join(["dependent"] * len(deps[idx]))
-        ET.SubElement(parent, "Unknown", a)
+    def unknown(parent, vr, deps):
+        ds = [d + 1 for d in deps[vr]]
+        ET.SubElement(parent, "Unknown", {"index": str(vr + 1),
+                                          "dependencies": " ".join(map(str, ds)),
+                                          "dependenciesKind": " ".join(["dependent"] * len(ds))})
 
-    if outputs:
-        el = ET.SubElement(ms, "Outputs")
-        for i in outputs:
-            unknown(el, i)
-    if ders:
-        el = ET.SubElement(ms, "Derivatives")
-        for i in ders:
-            unknown(el, i)
-    initial = [i + 1 for i, r in enumerate(rows)
-               if r.kind in ("output", "derivative", "calculatedParameter")
-               or (r.kind == "state" and r.start is None)]
-    if initial:
+    for tag, kind, deps in (("Outputs", "output", run), ("Derivatives", "derivative", run)):
+        vrs = [vr for vr, r in enumerate(rows) if r.kind == kind]
+        if vrs:
+            el = ET.SubElement(ms, tag)
+            for vr in vrs:
+                unknown(el, vr, deps)
+    if init:
         el = ET.SubElement(ms, "InitialUnknowns")
-        for i in sorted(initial):
-            ET.SubElement(el, "Unknown", {"index": str(i)})
+        for vr in sorted(init):
+            unknown(el, vr, init)
     ET.indent(root, "  ")
     return '<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="unicode") + "\n"
 
 
-def _model_description3(m: ExplicitModel, identifier: str, rows, sparsity, token: str,
+def _model_description3(m: ExplicitModel, identifier: str, rows, token: str,
                         generation_tool: str, described: dict | None = None) -> str:
     """FMI 3.0 modelDescription.xml: the same variables and value references as FMI 2
     (vr = position in the variable table) plus the independent variable `time` at
@@ -726,25 +787,23 @@ def _model_description3(m: ExplicitModel, identifier: str, rows, sparsity, token
         if sizes[vr] > 1:
             ET.SubElement(el, "Dimension", {"start": str(sizes[vr])})
     ms = ET.SubElement(root, "ModelStructure")
-    deps = {i - 1: [d - 1 for d in ds] for i, ds in _dependencies(m, rows, sparsity).items()}
+    run, init = dependencies(m, rows, time_vr)
+    arrays = array_sizes(m, rows)
+    run, init = _merge_arrays(run, arrays), _merge_arrays(init, arrays)
 
-    def unknown(tag, vr, with_deps=True):
-        a = {"valueReference": str(vr)}
-        if with_deps:
-            a["dependencies"] = " ".join(map(str, deps[vr]))
-            a["dependenciesKind"] = " ".join(["dependent"] * len(deps[vr]))
-        ET.SubElement(ms, tag, a)
+    def unknown(tag, vr, deps):
+        ET.SubElement(ms, tag, {"valueReference": str(vr),
+                                "dependencies": " ".join(map(str, deps[vr])),
+                                "dependenciesKind": " ".join(["dependent"] * len(deps[vr]))})
 
     for vr, r in enumerate(rows):
         if r.kind == "output":
-            unknown("Output", vr)
+            unknown("Output", vr, run)
     for vr, r in enumerate(rows):
         if r.kind == "derivative":
-            unknown("ContinuousStateDerivative", vr)
-    for vr, r in enumerate(rows):
-        if sizes[vr] and (r.kind in ("output", "derivative", "calculatedParameter")
-                          or (r.kind == "state" and r.start is None)):
-            unknown("InitialUnknown", vr, with_deps=False)
+            unknown("ContinuousStateDerivative", vr, run)
+    for vr in sorted(init):
+        unknown("InitialUnknown", vr, init)
     # Which input is the derivative of which (FMI 3 cannot say it either); no input
     # derivatives in FMI 3 Co-Simulation, hence maxInputDerivativeOrder = 0.
     ann = ET.SubElement(ET.SubElement(root, "Annotations"), "Annotation", {"type": "MountFMI"})
@@ -790,10 +849,9 @@ def generate(m: ExplicitModel, identifier: str, sources: list[str],
     `described`: the catalogue entry ({"catalogue", "linear", "transfer"}, see
     `_catalogue_xml`), None for a class outside the catalogue."""
     rows = variable_table(m)
-    _, sparsity = _functions(m)
     placeholder = "{00000000-0000-0000-0000-000000000000}"
     c0 = _model_c(m, identifier, rows, placeholder)
-    x0 = _model_description(m, identifier, rows, sparsity, placeholder, sources, generation_tool,
+    x0 = _model_description(m, identifier, rows, placeholder, sources, generation_tool,
                             described)
     guid = _guid(c0, x0, runtime_digest)
     return GeneratedModel(
@@ -810,10 +868,9 @@ def generate3(m: ExplicitModel, identifier: str, sources: list[str], generation_
     modelDescription and sources/buildDescription.xml.  The instantiationToken hashes
     all three and the runtime."""
     rows = variable_table(m)
-    _, sparsity = _functions(m)
     placeholder = "{00000000-0000-0000-0000-000000000000}"
     c0 = _model_c(m, identifier, rows, placeholder, time_row=True)
-    x0 = _model_description3(m, identifier, rows, sparsity, placeholder, generation_tool,
+    x0 = _model_description3(m, identifier, rows, placeholder, generation_tool,
                              described)
     bd = build_description(identifier, sources, m.description)
     token = _guid(c0, x0, bd, runtime_digest)

@@ -26,7 +26,7 @@ from pathlib import Path
 import casadi as ca
 import pymoca.ast as mast
 import pymoca.parser
-from pymoca.tree import _flattening
+from pymoca.tree import _flattening, _instantiation
 
 __all__ = ["ModelicaError", "FlatModel", "Variable", "load_library", "flatten", "class_annotation"]
 
@@ -49,6 +49,7 @@ class Variable:
     max: float = math.inf
     binding: object = None  # parameters: float or SX expression in other parameters
     final: bool = False
+    protected: bool = False  # declared (or inside a component declared) protected
 
 
 @dataclasses.dataclass
@@ -110,7 +111,7 @@ def _parse_folder(path: Path) -> mast.Tree:
     """
     text = _package_text(path)
     try:
-        with _keep_reductions():
+        with _keep_reductions(), _final_modifiers():
             return pymoca.parser.parse(text, bypass_cache=True)
     except ModelicaError:
         raise
@@ -166,6 +167,55 @@ def _keep_reductions():
     finally:
         listener._function_call_operands, listener.exitPrimary_function_arguments = operands, constructor
         listener.exitSimple_expression = simple
+
+
+@contextlib.contextmanager
+def _final_modifiers():
+    """pymoca 0.12's parser drops the `final` of a modifier (`springK(final s_rel0 = 0)`,
+    MLS 7.2.6): keep it on the argument (`final`), which `_final_symbols` carries to the
+    modified component, so that the exporter treats it like a `final` declaration (a
+    calculated parameter, not one an importer may set)."""
+    listener = pymoca.parser.ASTListener
+    argument = listener.exitArgument
+
+    def exit_argument(self, ctx):
+        argument(self, ctx)
+        production = ctx.element_modification_or_replaceable() or ctx.element_redeclaration()
+        self.ast[ctx].final = production is not None and production.FINAL() is not None
+
+    listener.exitArgument = exit_argument
+    try:
+        yield
+    finally:
+        listener.exitArgument = argument
+
+
+@contextlib.contextmanager
+def _final_symbols():
+    """A component modified by a `final` modifier is final (pymoca 0.12 applies the
+    value, then copies the declaration's own `final` over the instance's)."""
+    apply, copy_contents = _instantiation._apply_modifications, _instantiation._copy_symbol_contents
+
+    def apply_modifications(instance, modification_environment, class_modification=None):
+        for arg in modification_environment.arguments:
+            mod = arg.value
+            if (getattr(arg, "final", False) and isinstance(mod, mast.ElementModification)
+                    and not mod.component.child and mod.component.name == instance.name):
+                instance.final = True
+        return apply(instance, modification_environment, class_modification)
+
+    def copy_symbol_contents(to_symbol):
+        final = getattr(to_symbol, "final", False)
+        copy_contents(to_symbol)
+        to_symbol.final = bool(to_symbol.final or final)
+
+    _instantiation._apply_modifications = apply_modifications
+    _instantiation._copy_symbol_contents = copy_symbol_contents
+    try:
+        yield
+    finally:
+        _instantiation._apply_modifications, _instantiation._copy_symbol_contents = \
+            apply, copy_contents
 
 
 def _strip_within(text: str) -> str:
@@ -279,7 +329,7 @@ def _scoping_fix():
 def _flatten_tree(tree: mast.Tree, name: str, fix_scoping: bool = True) -> mast.Class:
     ctx = _scoping_fix() if fix_scoping else contextlib.nullcontext()
     try:
-        with ctx:
+        with ctx, _final_symbols():
             flat = _flattening.flatten_to_tree(tree, mast.ComponentRef.from_string(name))
     except ModelicaError:
         raise
@@ -344,11 +394,12 @@ class _Converter:
     `product`, `min`, `max` of one array or of `e for k in range`."""
 
     def __init__(self, symbols: dict[str, ca.SX], time: ca.SX, constants: dict[str, float],
-                 arrays: dict[str, list[ca.SX]] | None = None):
+                 arrays: dict[str, list[ca.SX]] | None = None, functions=None):
         self.symbols = symbols
         self.time = time
         self.constants = constants
         self.arrays = arrays or {}
+        self.functions = functions  # name -> flat function class or None (`_functions`)
         self.env: dict[str, int] = {}  # for-loop and reduction iterators in scope
         self.derivatives: dict[str, ca.SX] = {}
 
@@ -428,7 +479,7 @@ class _Converter:
         elif isinstance(e, mast.ComponentRef) and _has_subscripts(e):
             name = self.element_name(e)
             base = name[:name.index("[")]
-            return self.arrays[base][int(name[name.index("[") + 1:-1]) - 1]
+            return _assigned(self.arrays[base][int(name[name.index("[") + 1:-1]) - 1], name)
         else:
             name = _ref_name(e)
         if name in self.env:
@@ -436,9 +487,9 @@ class _Converter:
         if name == "time":
             return self.time
         if name in self.symbols:
-            return self.symbols[name]
+            return _assigned(self.symbols[name], name)
         if name in self.arrays:
-            return list(self.arrays[name])
+            return [_assigned(v, f"{name}[{k + 1}]") for k, v in enumerate(self.arrays[name])]
         if name in self.constants:
             return ca.SX(self.constants[name])
         if name in ("pi", "Modelica.Constants.pi"):
@@ -567,8 +618,126 @@ class _Converter:
                 return ca.SX(float(len(a)))
             if op in _FUNCS:
                 return self._map(_FUNCS[op], *[self(a) for a in args])
+            fn = self.functions(op) if self.functions else None
+            if fn is not None:
+                return _call(fn, op, [self(a) for a in args], self)
             raise ModelicaError(f"unsupported operator or function {op!r}")
         raise ModelicaError(f"unsupported expression {type(e).__name__}")
+
+
+def _assigned(value, name: str):
+    if value is None:
+        raise ModelicaError(f"{name} is used before it is assigned a value")
+    return value
+
+
+def _functions(tree: mast.Tree, scope: str):
+    """name -> the flattened Modelica function class it names, or None (not a function):
+    looked up from the class `scope` outwards (`Sources.f` in MountFMI.FMUs.X is
+    MountFMI.Sources.f), each flattened once."""
+    cache: dict[str, mast.Class | None] = {}
+    outer = scope.split(".")[:-1]
+
+    def lookup(name: str):
+        if name not in cache:
+            cache[name] = None
+            for k in range(len(outer), -1, -1):
+                full = ".".join(outer[:k] + [name])
+                try:
+                    cls = find_class(tree, full)
+                except ModelicaError:
+                    continue
+                if cls.type == "function":
+                    cache[name] = _flatten_tree(tree, full)
+                break
+        return cache[name]
+
+    return lookup
+
+
+def _call(fn: mast.Class, name: str, args: list, caller: "_Converter"):
+    """The value of a call of the Modelica function `fn` (one output): its algorithm run
+    symbolically, assignment by assignment and `for` loops unrolled, on the CasADi values
+    of the arguments -- the form MLS 12 gives a computation such as a recursion over an
+    array, which a binding equation cannot express without depending on itself."""
+    where = f"function {name}"
+    inputs = [n for n, v in fn.symbols.items() if "input" in v.prefixes]
+    outputs = [n for n, v in fn.symbols.items() if "output" in v.prefixes]
+    if len(outputs) != 1:
+        raise ModelicaError(f"{where}: functions with exactly one output are supported "
+                            f"(it has {len(outputs)})")
+    if len(args) != len(inputs):
+        raise ModelicaError(f"{where} takes {len(inputs)} arguments ({', '.join(inputs)}), "
+                            f"given {len(args)}")
+    if getattr(fn, "equations", None):
+        raise ModelicaError(f"{where}: a function has an algorithm section, not equations")
+    local = _Converter({}, caller.time, {}, {}, caller.functions)
+    for n, v in fn.symbols.items():
+        if "constant" in v.prefixes:
+            value = _attr(v, "value")
+            if not isinstance(value, (int, float)):
+                raise ModelicaError(f"{where}: constant {n} needs a literal value")
+            local.constants[n] = float(value)
+    for n, value in zip(inputs, args):
+        (local.arrays if isinstance(value, list) else local.symbols)[n] = value
+    for n, v in fn.symbols.items():
+        if n in inputs or "constant" in v.prefixes:
+            continue
+        if _is_scalar_dims(v.dimensions):
+            local.symbols[n] = None
+        else:
+            dims = [d for row in v.dimensions for d in row]
+            if len(dims) != 1:
+                raise ModelicaError(f"{where}: {n} has {len(dims)} dimensions; only "
+                                    "one-dimensional arrays are supported")
+            local.arrays[n] = [None] * local.integer(dims[0], f"the size of {n} in {where}")
+        init = getattr(v, "value", None)
+        if init is not None and not (isinstance(init, mast.Primary) and init.value is None):
+            _assign(local, mast.ComponentRef(name=n), local(init), where, inputs)
+
+    def run(statements):
+        for st in statements:
+            if isinstance(st, mast.AssignmentStatement):
+                if len(st.left) != 1:
+                    raise ModelicaError(f"{where}: an assignment to several outputs of a call "
+                                        "is not supported")
+                _assign(local, st.left[0], local(st.right), where, inputs)
+            elif isinstance(st, mast.ForStatement):
+                for _ in local.iterate(st.indices, lambda body=st.statements: run(body)):
+                    pass
+            else:
+                raise ModelicaError(f"{where}: unsupported statement {type(st).__name__} "
+                                    "(assignments and for loops are supported)")
+
+    try:
+        run(getattr(fn, "statements", []))
+        return local.reference(mast.ComponentRef(name=outputs[0]))
+    except ModelicaError as exc:
+        raise ModelicaError(str(exc) if str(exc).startswith(where) else f"{where}: {exc}") \
+            from None
+
+
+def _assign(local: "_Converter", target, value, where: str, inputs: list[str]) -> None:
+    """target := value in a function's algorithm (a scalar, an array element or a whole
+    array of the same size)."""
+    name = local.element_name(target)
+    base = name.split("[", 1)[0]
+    if base in inputs:
+        raise ModelicaError(f"{where}: the input {base} cannot be assigned")
+    if "[" in name:
+        if isinstance(value, list):
+            raise ModelicaError(f"{where}: {name} := an array")
+        local.arrays[base][int(name[len(base) + 1:-1]) - 1] = value
+    elif base in local.arrays:
+        if not isinstance(value, list) or len(value) != len(local.arrays[base]):
+            raise ModelicaError(f"{where}: {base} := a value of another size")
+        local.arrays[base] = list(value)
+    elif base in local.symbols:
+        if isinstance(value, list):
+            raise ModelicaError(f"{where}: the scalar {base} := an array")
+        local.symbols[base] = value
+    else:
+        raise ModelicaError(f"{where}: {base} is not a variable of the function")
 
 
 def _attr(sym, name):
@@ -618,7 +787,8 @@ def flatten(tree: mast.Tree, name: str, fix_scoping: bool = True) -> FlatModel:
             if not isinstance(val, (int, float)):
                 raise ModelicaError(f"{name}: constant {sname} needs a literal value")
             constants[sname] = float(val)
-    sizes = _Converter({}, time, constants)
+    functions = _functions(tree, name)
+    sizes = _Converter({}, time, constants, functions=functions)
     for sname, s in flat.symbols.items():
         if hasattr(s, "_connector_type") or "constant" in s.prefixes:
             continue
@@ -643,7 +813,7 @@ def flatten(tree: mast.Tree, name: str, fix_scoping: bool = True) -> FlatModel:
             symbols[ename] = ca.SX.sym(ename)
             arrays[sname].append(symbols[ename])
             raw[ename] = (s, k, n)
-    convert = _Converter(symbols, time, constants, arrays)
+    convert = _Converter(symbols, time, constants, arrays, functions)
 
     converted: dict[int, object] = {}   # id(attribute expression) -> its value, once
 
@@ -677,6 +847,7 @@ def flatten(tree: mast.Tree, name: str, fix_scoping: bool = True) -> FlatModel:
         var = Variable(
             name=sname, sym=symbols[sname], kind=kind, description=s.comment or "",
             unit=val("unit") or None, final=bool(getattr(s, "final", False)),
+            protected=getattr(s, "visibility", None) == mast.Visibility.PROTECTED,
         )
         lo, hi = val("min"), val("max")
         var.min = float(lo) if isinstance(lo, (int, float)) else -math.inf

@@ -80,9 +80,11 @@ def _symvars(expr: ca.SX) -> list[ca.SX]:
 
 def _resolve_parameters(model: FlatModel):
     """Split parameters into free ones (literal values) and calculated ones (bindings to
-    other parameters), and express the calculated ones in the free ones."""
+    other parameters, or `final` or protected ones: what a Modelica tool does not offer
+    for setting), and express the calculated ones in the free ones."""
     params = model.of_kind("parameter")
-    free = [v for v in params if isinstance(v.binding, float) and not v.final]
+    free = [v for v in params if isinstance(v.binding, float) and not v.final
+            and not v.protected]
     calculated = [v for v in params if v not in free]
     free_syms = {_name(v.sym) for v in free}
     raw = {_name(v.sym): (ca.SX(v.binding) if isinstance(v.binding, float) else v.binding)
@@ -90,24 +92,27 @@ def _resolve_parameters(model: FlatModel):
     # Bindings may refer to other calculated parameters: close them in dependency order,
     # each once, so that a parameter used by many others stays one shared expression (a
     # chain p_k = f(p_(k-1)) stays linear in size; re-substituting the whole vector until
-    # a fixed point copied every level, quadratic in the chain's length).
+    # a fixed point copied every level, quadratic in the chain's length).  One generation
+    # of the order at a time, in one substitution: bindings that share subexpressions (the
+    # elements of an array a function returns) keep sharing them.
     deps = nx.DiGraph()
     deps.add_nodes_from(raw)
     for n, e in raw.items():
         deps.add_edges_from((d, n) for d in {_name(s) for s in _symvars(e)} if d in raw)
     try:
-        order = list(nx.topological_sort(deps))
+        position = {n: i for i, n in enumerate(raw)}
+        generations = [sorted(g, key=position.get) for g in nx.topological_generations(deps)]
     except nx.NetworkXUnfeasible:
         cycle = [a for a, _ in nx.find_cycle(deps)]
         raise ModelicaError(f"{model.name}: the bindings of parameters {cycle} form a "
                             "cycle") from None
     closed: dict[str, ca.SX] = {}
-    for n in order:
-        e = raw[n]
-        used = [s for s in _symvars(e) if _name(s) in raw]
+    for names in generations:
+        exprs = [raw[n] for n in names]
+        used = list({_name(s): s for e in exprs for s in _symvars(e) if _name(s) in raw}.values())
         if used:
-            e = ca.substitute(e, ca.vertcat(*used), ca.vertcat(*[closed[_name(s)] for s in used]))
-        closed[n] = e
+            exprs = ca.substitute(exprs, used, [closed[_name(s)] for s in used])
+        closed.update(zip(names, exprs))
     subs_from = [v.sym for v in calculated]
     subs_to = [closed[_name(v.sym)] for v in calculated]
     for v, e in zip(calculated, subs_to):
@@ -485,7 +490,10 @@ def reduce(model: FlatModel, seed: int = 20251013) -> ExplicitModel:
             f"{len(unknowns)} unknowns ({'too many equations' if len(eqs) > len(unknowns) else 'too few equations'})")
     system = _System(model, eqs, model.equation_text)
     _pantelides(system)
-    point = _random_point(system, free, rng)
+    # every parameter bound to a literal, settable or not (`final`, protected): the point,
+    # and so the pivots and the generated code, do not depend on which ones are settable
+    point = _random_point(system, [v for v in model.of_kind("parameter")
+                                   if isinstance(v.binding, float)], rng)
     dummies = _dummy_derivatives(system, point)
     states = [n for n in system.sym if system.A[n] is not None and system.A[n] not in dummies]
     guards: list = []
