@@ -1,16 +1,42 @@
 """SSP files: XSD-valid writing, round trip, and agreement with fmpy.ssp."""
+import hashlib
 import zipfile
 from pathlib import Path
 
 import numpy as np
 import pytest
 from fmpy.ssp.simulation import simulate_ssp
+from lxml import etree
 
+import mountfmi
+from mountfmi import data, mounts
 from mountfmi.cosim import AssemblyError, quarter_car, simulate
-from mountfmi.cosim.ssp import parameter_set, read_ssp, validate_ssd, write_ssp
+from mountfmi.cosim.ssp import (DERIVATIVE_ANNOTATION, NS, SSPError, parameter_set, read_ssp,
+                                validate_ssd, write_ssp)
+from mountfmi.estimate import sine_fit
 from mountfmi.excitation import Sine
 
-FMUS = Path(__file__).resolve().parents[2] / "fmus"
+FMUS = data.fmu_dir()
+ASSEMBLIES = ("monolithic", "stitched-external", "stitched")
+
+
+def _ssd(path):
+    with zipfile.ZipFile(path) as z:
+        return etree.fromstring(z.read("SystemStructure.ssd"))
+
+
+def _same_assembly(a, b):
+    """b is a: the same components (FMU bytes, parameters), connections, external inputs
+    with their signals, aliases, and so every input driven by the same thing."""
+    def key(x):
+        return [(c.name, hashlib.sha256(Path(c.fmu).read_bytes()).hexdigest(),
+                 dict(c.parameters)) for c in x.components]
+    assert key(a) == key(b)
+    assert a.connections == b.connections
+    assert [(e.dst, e.signal) for e in a.external_inputs] == \
+        [(e.dst, e.signal) for e in b.external_inputs]
+    assert a.aliases == b.aliases
+    assert a.drivers() == b.drivers()
 
 
 def _same_structure(a, b):
@@ -105,3 +131,134 @@ def test_invalid_ssd_is_rejected(tmp_path):
             zout.writestr(item, data)
     with pytest.raises(AssemblyError, match="not valid against SystemStructureDescription.xsd"):
         read_ssp(bad)
+
+
+@pytest.mark.parametrize("assembly", ASSEMBLIES)
+@pytest.mark.parametrize("mount", ["parallel", "typeII"])
+def test_every_driven_input_is_connected_and_reads_back(tmp_path, mount, assembly):
+    """Every input the assembly drives -- the velocity inputs the master derives from the
+    signal (v_base, v_a) too -- has a connection in the SSD, the file validates against
+    the SSP schema, carries the experiment and the generation tool, and read_ssp gives
+    the same assembly back."""
+    a = quarter_car(mount, assembly, params={"M": 260.0, "C": 900.0}, fmu_dir=FMUS,
+                    base=Sine(0.02, 2.5, 0.3))
+    path = write_ssp(a, tmp_path / "qc.ssp")
+    validate_ssd(path)
+    root = _ssd(path)
+    ends = {f"{c.get('endElement')}.{c.get('endConnector')}"
+            for c in root.iterfind("ssd:System/ssd:Connections/ssd:Connection", NS)}
+    assert ends == set(a.drivers())
+    assert not a.unconnected_inputs()
+    assert root.get("generationTool") == f"MountFMI {mountfmi.__version__}"
+    de = root.find("ssd:DefaultExperiment", NS)
+    latest = max(float(a.fmu(c.name).md.defaultExperiment.stopTime) for c in a.components)
+    assert float(de.get("startTime")) == 0.0 and float(de.get("stopTime")) == latest
+    _same_assembly(a, read_ssp(path))
+
+
+def test_the_experiment_is_always_written_and_checked(tmp_path):
+    a = quarter_car("series", "stitched", fmu_dir=FMUS)
+    de = _ssd(write_ssp(a, tmp_path / "a.ssp", stop_time=2.0)).find("ssd:DefaultExperiment", NS)
+    assert (de.get("startTime"), de.get("stopTime")) == ("0.0", "2.0")
+    de = _ssd(write_ssp(a, tmp_path / "b.ssp", start_time=1.0, stop_time=3.5)).find(
+        "ssd:DefaultExperiment", NS)
+    assert (de.get("startTime"), de.get("stopTime")) == ("1.0", "3.5")
+    with pytest.raises(ValueError, match="start_time < stop_time"):
+        write_ssp(a, tmp_path / "c.ssp", start_time=2.0, stop_time=1.0)
+    with pytest.raises(ValueError, match="start_time < stop_time"):
+        write_ssp(a, tmp_path / "d.ssp", stop_time=float("nan"))
+
+
+def test_a_derivative_connector_must_drive_a_declared_derivative(tmp_path):
+    """A connector annotated as a derivative that drives anything else is refused (it
+    would be left undriven by the master)."""
+    a = quarter_car("parallel", "monolithic", fmu_dir=FMUS)
+    good = write_ssp(a, tmp_path / "good.ssp")
+    bad = tmp_path / "bad.ssp"
+    with zipfile.ZipFile(good) as zin, zipfile.ZipFile(bad, "w") as zout:
+        for item in zin.infolist():
+            body = zin.read(item)
+            if item.filename == "SystemStructure.ssd":
+                body = body.replace(b'startConnector="car_v_base" endElement="car" '
+                                    b'endConnector="v_base"',
+                                    b'startConnector="car_v_base" endElement="car" '
+                                    b'endConnector="s_base"', 1)
+                body = body.replace(b'startConnector="car_s_base" endElement="car" '
+                                    b'endConnector="s_base"',
+                                    b'startConnector="car_s_base" endElement="car" '
+                                    b'endConnector="v_base"', 1)
+            zout.writestr(item, body)
+    with pytest.raises(SSPError, match="annotated as a derivative"):
+        read_ssp(bad)
+
+
+# ------------------------------------------------- a generic SSP tool: fmpy's runner
+
+GENERIC_FREQ, GENERIC_AMP = 2.0, 0.01   # Hz (above resonance: the damper's v_base matters)
+GENERIC_STOP = 8.0     # s; the parallel car's transient decays as e^-2t: 6e-6 at 6 s
+GENERIC_TOL = 1e-3
+
+
+def _system_inputs(path, signal):
+    """What a generic user feeds each system input connector: the signal, or, for the
+    connectors the SSD annotates as its derivative of order n, that derivative."""
+    inputs = {}
+    for c in _ssd(path).iterfind("ssd:System/ssd:Connectors/ssd:Connector", NS):
+        der = c.find(f"ssd:Annotations/ssc:Annotation[@type='{DERIVATIVE_ANNOTATION}']/*", NS)
+        n = 0 if der is None else int(der.get("order"))
+        inputs[c.get("name")] = lambda t, n=n: float(signal.derivatives(np.array([t]), n)[n][0])
+    return inputs
+
+
+def _generic_T(path, signal, body_s, step):
+    """|T| from fmpy.ssp.simulation.simulate_ssp: the body's steady-state amplitude over
+    the last two seconds over the base amplitude."""
+    res = simulate_ssp(str(path), stop_time=GENERIC_STOP, step_size=step,
+                       parameter_set=parameter_set(path), input=_system_inputs(path, signal))
+    last = res["time"] >= GENERIC_STOP - 2.0
+    return sine_fit(res["time"][last], res[body_s][last], GENERIC_FREQ).amplitude / GENERIC_AMP
+
+
+def _without_velocity_connection(path, out):
+    """The SSP file as write_ssp wrote it before: v_base / v_a not connected."""
+    with zipfile.ZipFile(path) as zin, zipfile.ZipFile(out, "w") as zout:
+        for item in zin.infolist():
+            body = zin.read(item)
+            if item.filename == "SystemStructure.ssd":
+                root = etree.fromstring(body)
+                cons = root.find("ssd:System/ssd:Connections", NS)
+                for c in cons.findall("ssd:Connection", NS):
+                    if c.get("endConnector") in ("v_base", "v_a"):
+                        cons.remove(c)
+                body = etree.tostring(root)
+            zout.writestr(item, body)
+    return out
+
+
+@pytest.mark.parametrize("assembly, body_s", [("monolithic", "car.s_body"),
+                                              ("stitched-external", "body.s")])
+def test_a_generic_ssp_run_of_the_parallel_mount_matches_the_closed_form(tmp_path, assembly,
+                                                                         body_s):
+    """fmpy's SSP runner, which drives exactly what the SSD connects (inputs it does not
+    connect stay 0), reproduces the closed-form |T| of the parallel mount, whose force
+    depends directly on the base velocity, within 1e-3.
+
+    Monolithic: one FMU, at h = 1 ms (measured -6.8e-6; held inputs lose (w h)^2/24).
+    Stitched-external: fmpy's Jacobi couples mount and body at first order (measured
+    relative error 13.3 h/s: 2.7e-2 at 2 ms, 1.3e-2 at 1 ms, 6.6e-3 at 0.5 ms), so the
+    Richardson extrapolation 2 T(1 ms) - T(2 ms) is compared (measured -1.7e-4).
+    Without the velocity connection -- what write_ssp wrote before -- |T| is 0.16
+    (monolithic) and 0.14 (stitched-external) off."""
+    signal = Sine(GENERIC_AMP, GENERIC_FREQ)
+    a = quarter_car("parallel", assembly, fmu_dir=FMUS, base=signal)
+    m = mounts.get("parallel", FMUS)
+    exact = abs(m.transmissibility(GENERIC_FREQ, **m.defaults))
+    path = write_ssp(a, tmp_path / "p.ssp", stop_time=GENERIC_STOP)
+    if assembly == "monolithic":
+        T = _generic_T(path, signal, body_s, 1e-3)
+    else:
+        T = 2 * _generic_T(path, signal, body_s, 1e-3) - _generic_T(path, signal, body_s, 2e-3)
+    assert abs(T / exact - 1) < GENERIC_TOL, (T, exact)
+    cut = _without_velocity_connection(path, tmp_path / "cut.ssp")
+    T_cut = _generic_T(cut, signal, body_s, 2e-3)
+    assert abs(T_cut / exact - 1) > 100 * GENERIC_TOL, (T_cut, exact)

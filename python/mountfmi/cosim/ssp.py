@@ -2,11 +2,17 @@
 
 `write_ssp` writes a zip with ``SystemStructure.ssd`` and the FMUs in ``resources/``;
 parameter values go into a system-level ParameterBinding, either a
-``resources/parameters.ssv`` file or inline, with names "component.variable".  External
-inputs become input connectors of the system connected to the driven FMU input; the
-signal, when it is a mountfmi.excitation dataclass, is kept in an annotation
-(type "org.mountfmi.signal") so `read_ssp` can rebuild it.  Both documents are validated
-against the SSP 1.0 XSD that fmpy ships (``fmpy/ssp/schema``).
+``resources/parameters.ssv`` file or inline, with names "component.variable".  Every input
+the assembly drives is connected, so that a generic SSP tool, which uses only what the SSD
+connects, drives it too: an external input becomes an input connector of the system
+connected to the driven FMU input, and so does each input the FMU declares its
+derivative (``s_a -> v_a``, which the master drives from the signal's derivative): a
+connector of its own, annotated (type "org.mountfmi.derivative") with the connector and
+order it is the derivative of.  The signal, when it is a mountfmi.excitation dataclass,
+is kept in an annotation (type "org.mountfmi.signal") so `read_ssp` can rebuild it.  The
+DefaultExperiment always has startTime and stopTime (OMSimulator's import needs both),
+and the SSD names its generationTool "MountFMI <version>".  Both documents are
+validated against the SSP 1.0 XSD that fmpy ships (``fmpy/ssp/schema``).
 
 `read_ssp` reads such a file (or any flat SSP with FMU components and connections) back
 into an `Assembly`, extracting the FMUs it uses into a folder of this process
@@ -53,6 +59,7 @@ NS = {
 }
 MF_NS = "urn:mountfmi:ssp"
 SIGNAL_ANNOTATION = "org.mountfmi.signal"
+DERIVATIVE_ANNOTATION = "org.mountfmi.derivative"
 ALIASES_ANNOTATION = "org.mountfmi.aliases"
 
 
@@ -140,12 +147,46 @@ def _parameter_set_element(params: list[tuple[str, float]], name: str):
     return ps
 
 
+def _default_stop_time(assembly: Assembly) -> float:
+    """The latest stopTime of the components' DefaultExperiments."""
+    stops = []
+    for c in assembly.components:
+        de = assembly.fmu(c.name).md.defaultExperiment
+        if de is not None and de.stopTime is not None:
+            stops.append(float(de.stopTime))
+    if not stops:
+        raise ValueError("no component FMU has a DefaultExperiment stopTime; give stop_time")
+    return max(stops)
+
+
+def _experiment(assembly: Assembly, start_time, stop_time) -> tuple[float, float]:
+    start = 0.0 if start_time is None else float(start_time)
+    stop = _default_stop_time(assembly) if stop_time is None else float(stop_time)
+    if not (np.isfinite(start) and np.isfinite(stop) and stop > start):
+        raise ValueError(f"the experiment needs finite start_time < stop_time, not "
+                         f"{start_time!r} .. {stop_time!r}")
+    return start, stop
+
+
+def _connector_name(dst: str, taken: list[str]) -> str:
+    name = dst.replace(".", "_")
+    while name in taken:
+        name += "_"
+    taken.append(name)
+    return name
+
+
 def write_ssp(assembly: Assembly, path: str | os.PathLike, *, parameters: str = "ssv",
               name: str = "MountFMI", start_time: float | None = None,
               stop_time: float | None = None) -> Path:
-    """Write `assembly` as an SSP file; parameters "ssv" (a resource file) or "inline"."""
+    """Write `assembly` as an SSP file; parameters "ssv" (a resource file) or "inline".
+
+    The experiment runs from `start_time` (default 0) to `stop_time` (default: the
+    latest stopTime of the components' DefaultExperiments)."""
+    from .. import __version__
     if parameters not in ("ssv", "inline"):
         raise ValueError("parameters must be 'ssv' or 'inline'")
+    start, stop = _experiment(assembly, start_time, stop_time)
     path = Path(path)
     resources: dict[str, str] = {}  # resolved fmu path -> resource name
     used = set()
@@ -162,26 +203,35 @@ def write_ssp(assembly: Assembly, path: str | os.PathLike, *, parameters: str = 
 
     root = etree.Element(_q("ssd", "SystemStructureDescription"),
                          nsmap={"ssd": NS["ssd"], "ssc": NS["ssc"], "ssv": NS["ssv"]},
-                         version="1.0", name=name, generationTool="mountfmi.cosim.ssp")
+                         version="1.0", name=name, generationTool=f"MountFMI {__version__}")
     system = etree.SubElement(root, _q("ssd", "System"), name="root")
 
-    # system input connectors for external inputs
-    ext_names = []
+    # system input connectors: one for each external input and one for each input driven
+    # from its derivative (derived_inputs: order 0 is the external input itself)
+    ext_names: list[str] = []
+    system_inputs = []                 # (connector name, driven "comp.var")
     if assembly.external_inputs:
         conns = etree.SubElement(system, _q("ssd", "Connectors"))
-        for e in assembly.external_inputs:
-            cname = e.dst.replace(".", "_")
-            while cname in ext_names:
-                cname += "_"
-            ext_names.append(cname)
+        base_of: dict[int, str] = {}
+        for i, dst, order in assembly.derived_inputs():
+            cname = _connector_name(dst, ext_names)
+            system_inputs.append((cname, dst))
             conn = etree.SubElement(conns, _q("ssd", "Connector"), name=cname, kind="input")
             etree.SubElement(conn, _q("ssc", "Real"))
-            text = _signal_to_json(e.signal)
-            if text is not None:
+            if order == 0:
+                base_of[i] = cname
+                text = _signal_to_json(assembly.external_inputs[i].signal)
+                if text is None:
+                    continue
                 anns = etree.SubElement(conn, _q("ssd", "Annotations"))
                 ann = etree.SubElement(anns, _q("ssc", "Annotation"), type=SIGNAL_ANNOTATION)
                 sig = etree.SubElement(ann, f"{{{MF_NS}}}Signal", nsmap={"mf": MF_NS})
                 sig.text = text
+            else:
+                anns = etree.SubElement(conn, _q("ssd", "Annotations"))
+                ann = etree.SubElement(anns, _q("ssc", "Annotation"), type=DERIVATIVE_ANNOTATION)
+                etree.SubElement(ann, f"{{{MF_NS}}}Derivative", nsmap={"mf": MF_NS},
+                                 of=base_of[i], order=str(order))
 
     # an array parameter (the sources' lines f, A, phi) as its elements f[1] ... f[n]:
     # SSP 1.0 has scalars only, and these are the FMI 2 FMUs' names
@@ -210,6 +260,7 @@ def write_ssp(assembly: Assembly, path: str | os.PathLike, *, parameters: str = 
             pv.append(ps)
 
     elements = etree.SubElement(system, _q("ssd", "Elements"))
+    driven = assembly.drivers()
     for c in assembly.components:
         loaded = assembly.fmu(c.name)
         comp = etree.SubElement(elements, _q("ssd", "Component"), name=c.name,
@@ -218,27 +269,25 @@ def write_ssp(assembly: Assembly, path: str | os.PathLike, *, parameters: str = 
                                 implementation="CoSimulation")
         conns = etree.SubElement(comp, _q("ssd", "Connectors"))
         # fmpy.ssp sets every declared input each step and needs a connection for it:
-        # declare only the explicitly driven inputs (not the derived derivative inputs)
-        explicit = ({con.dst for con in assembly.connections}
-                    | {e.dst for e in assembly.external_inputs})
+        # declare the driven inputs, the derivative inputs included (each has one)
         for v in loaded.md.modelVariables:
             full = f"{c.name}.{v.name}"
-            if v.causality == "output" or (v.causality == "input" and full in explicit):
+            if v.causality == "output" or (v.causality == "input" and full in driven):
                 conn = etree.SubElement(conns, _q("ssd", "Connector"), name=v.name,
                                         kind=v.causality)
                 etree.SubElement(conn, _q("ssc", "Real"))
         if not len(conns):
             comp.remove(conns)
 
-    if assembly.connections or assembly.external_inputs:
+    if assembly.connections or system_inputs:
         cons = etree.SubElement(system, _q("ssd", "Connections"))
         for con in assembly.connections:
             sc, sv = _split(con.src)
             dc, dv = _split(con.dst)
             etree.SubElement(cons, _q("ssd", "Connection"), startElement=sc, startConnector=sv,
                              endElement=dc, endConnector=dv)
-        for cname, e in zip(ext_names, assembly.external_inputs):
-            dc, dv = _split(e.dst)
+        for cname, dst in system_inputs:
+            dc, dv = _split(dst)
             etree.SubElement(cons, _q("ssd", "Connection"), startConnector=cname,
                              endElement=dc, endConnector=dv)
     if assembly.aliases:
@@ -246,12 +295,8 @@ def write_ssp(assembly: Assembly, path: str | os.PathLike, *, parameters: str = 
         ann = etree.SubElement(anns, _q("ssc", "Annotation"), type=ALIASES_ANNOTATION)
         al = etree.SubElement(ann, f"{{{MF_NS}}}Aliases", nsmap={"mf": MF_NS})
         al.text = json.dumps(dict(assembly.aliases))
-    if start_time is not None or stop_time is not None:
-        de = etree.SubElement(root, _q("ssd", "DefaultExperiment"))
-        if start_time is not None:
-            de.set("startTime", repr(float(start_time)))
-        if stop_time is not None:
-            de.set("stopTime", repr(float(stop_time)))
+    etree.SubElement(root, _q("ssd", "DefaultExperiment"), startTime=repr(start),
+                     stopTime=repr(stop))
 
     _validate(root, "SystemStructureDescription.xsd", "SystemStructure.ssd")
     ssd = etree.tostring(root, xml_declaration=True, encoding="UTF-8", pretty_print=True)
@@ -506,7 +551,7 @@ def read_ssp(path: str | os.PathLike, signals: Mapping[str, object] | None = Non
                 shutil.rmtree(dest, ignore_errors=True)
             raise
 
-    sys_signals = {}
+    sys_signals, derivative_of = {}, {}
     for conn in system.findall("ssd:Connectors/ssd:Connector", NS):
         if conn.get("kind") != "input":
             continue
@@ -518,6 +563,9 @@ def read_ssp(path: str | os.PathLike, signals: Mapping[str, object] | None = Non
             except Exception:
                 sig = None
         sys_signals[conn.get("name")] = sig
+        el = conn.find(f"ssd:Annotations/ssc:Annotation[@type='{DERIVATIVE_ANNOTATION}']", NS)
+        if el is not None and len(el):
+            derivative_of[conn.get("name")] = el[0].get("of")
     connections, externals = [], []
     for con in system.findall("ssd:Connections/ssd:Connection", NS):
         if len(con.findall("ssc:LinearTransformation", NS)) or any(
@@ -530,11 +578,37 @@ def read_ssp(path: str | os.PathLike, signals: Mapping[str, object] | None = Non
         if se is None:
             dst = f"{ee}.{ec}"
             sig = signals.get(sc, signals.get(dst, sys_signals.get(sc)))
-            externals.append(ExternalInput(dst, sig))
+            externals.append((sc, ExternalInput(dst, sig)))
         else:
             connections.append(Connection(f"{se}.{sc}", f"{ee}.{ec}"))
     aliases = {}
     el = system.find(f"ssd:Annotations/ssc:Annotation[@type='{ALIASES_ANNOTATION}']", NS)
     if el is not None and len(el):
         aliases = json.loads(el[0].text)
+    externals = _without_derived(components, externals, derivative_of, path.name)
     return Assembly(components, connections, externals, aliases)
+
+
+def _without_derived(components, externals, derivative_of: dict, fname: str) -> list:
+    """The external inputs but those an FMU declares the derivative of another external
+    input (``s_a -> v_a``): a generic SSP tool drives them through their own connectors,
+    the master from the signal's derivative.  A connector write_ssp annotated as a
+    derivative must be one of those."""
+    from ..fmu import open_fmu
+    pairs = {}
+    for c in components:
+        for u, du in open_fmu(c.fmu).input_derivatives.items():
+            pairs[f"{c.name}.{u}"] = f"{c.name}.{du}"
+    derived = set()
+    for _, e in externals:
+        cur, seen = pairs.get(e.dst), {e.dst}
+        while cur is not None and cur not in seen:
+            derived.add(cur)
+            seen.add(cur)
+            cur = pairs.get(cur)
+    for cname, e in externals:
+        if cname in derivative_of and e.dst not in derived:
+            raise SSPError(f"{fname}: system input {cname!r} is annotated as a derivative of "
+                           f"{derivative_of[cname]!r}, but {e.dst} is no input the FMU "
+                           "declares the derivative of an externally driven one")
+    return [e for _, e in externals if e.dst not in derived]
