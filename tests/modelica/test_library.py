@@ -20,7 +20,7 @@ import numpy as np
 import pymoca.parser
 import pytest
 
-from library_helpers import HERE, LIBRARY, flat, frontend
+from library_helpers import HERE, LIBRARY, flat, frontend, library_tree
 
 # --------------------------------------------------------------------------- expectations
 
@@ -292,9 +292,11 @@ def _top_flows(m):
             and v.description == "Cut force directed into flange"]
 
 
+# (functions have no equations to balance: parkMillerStates is checked through BaseRoad)
 LOCAL_BALANCE = [n for n in ALL_CLASSES
                  if n.count(".") == 2 and n.split(".")[1] in (
-                     "Components", "Mounts", "Sources", "Vehicles", "FMUs", "Examples")]
+                     "Components", "Mounts", "Sources", "Vehicles", "FMUs", "Examples")
+                 and frontend.find_class(library_tree(), n).type != "function"]
 
 
 @pytest.mark.parametrize("name", LOCAL_BALANCE)
