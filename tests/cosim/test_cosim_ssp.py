@@ -25,6 +25,15 @@ def _ssd(path):
         return etree.fromstring(z.read("SystemStructure.ssd"))
 
 
+def _edited(src, dst, edit):
+    """`dst`: the SSP file `src` with SystemStructure.ssd replaced by edit(its bytes)."""
+    with zipfile.ZipFile(src) as zin, zipfile.ZipFile(dst, "w") as zout:
+        for item in zin.infolist():
+            body = zin.read(item)
+            zout.writestr(item, edit(body) if item.filename == "SystemStructure.ssd" else body)
+    return dst
+
+
 def _same_assembly(a, b):
     """b is a: the same components (FMU bytes, parameters), connections, external inputs
     with their signals, aliases, and so every input driven by the same thing."""
@@ -121,14 +130,8 @@ def test_fmpy_ssp_runs_a_chirp_road_from_its_source_fmu(tmp_path):
 
 def test_invalid_ssd_is_rejected(tmp_path):
     a = quarter_car("parallel", "stitched", fmu_dir=FMUS)
-    good = write_ssp(a, tmp_path / "good.ssp")
-    bad = tmp_path / "bad.ssp"
-    with zipfile.ZipFile(good) as zin, zipfile.ZipFile(bad, "w") as zout:
-        for item in zin.infolist():
-            data = zin.read(item)
-            if item.filename == "SystemStructure.ssd":
-                data = data.replace(b'version="1.0"', b'version="2.0"', 1)
-            zout.writestr(item, data)
+    bad = _edited(write_ssp(a, tmp_path / "good.ssp"), tmp_path / "bad.ssp",
+                  lambda ssd: ssd.replace(b'version="1.0"', b'version="2.0"', 1))
     with pytest.raises(AssemblyError, match="not valid against SystemStructureDescription.xsd"):
         read_ssp(bad)
 
@@ -173,21 +176,13 @@ def test_a_derivative_connector_must_drive_a_declared_derivative(tmp_path):
     """A connector annotated as a derivative that drives anything else is refused (it
     would be left undriven by the master)."""
     a = quarter_car("parallel", "monolithic", fmu_dir=FMUS)
-    good = write_ssp(a, tmp_path / "good.ssp")
-    bad = tmp_path / "bad.ssp"
-    with zipfile.ZipFile(good) as zin, zipfile.ZipFile(bad, "w") as zout:
-        for item in zin.infolist():
-            body = zin.read(item)
-            if item.filename == "SystemStructure.ssd":
-                body = body.replace(b'startConnector="car_v_base" endElement="car" '
-                                    b'endConnector="v_base"',
-                                    b'startConnector="car_v_base" endElement="car" '
-                                    b'endConnector="s_base"', 1)
-                body = body.replace(b'startConnector="car_s_base" endElement="car" '
-                                    b'endConnector="s_base"',
-                                    b'startConnector="car_s_base" endElement="car" '
-                                    b'endConnector="v_base"', 1)
-            zout.writestr(item, body)
+    def swap(ssd):      # the signal's connector to v_base, its derivative's to s_base
+        v = b'startConnector="car_v_base" endElement="car" endConnector="v_base"'
+        s = b'startConnector="car_s_base" endElement="car" endConnector="s_base"'
+        return ssd.replace(v, b"@V@").replace(s, v.replace(b"car_v_base", b"car_s_base")) \
+            .replace(b"@V@", s.replace(b"car_s_base", b"car_v_base"))
+
+    bad = _edited(write_ssp(a, tmp_path / "good.ssp"), tmp_path / "bad.ssp", swap)
     with pytest.raises(SSPError, match="annotated as a derivative"):
         read_ssp(bad)
 
@@ -221,18 +216,15 @@ def _generic_T(path, signal, body_s, step):
 
 def _without_velocity_connection(path, out):
     """The SSP file as write_ssp wrote it before: v_base / v_a not connected."""
-    with zipfile.ZipFile(path) as zin, zipfile.ZipFile(out, "w") as zout:
-        for item in zin.infolist():
-            body = zin.read(item)
-            if item.filename == "SystemStructure.ssd":
-                root = etree.fromstring(body)
-                cons = root.find("ssd:System/ssd:Connections", NS)
-                for c in cons.findall("ssd:Connection", NS):
-                    if c.get("endConnector") in ("v_base", "v_a"):
-                        cons.remove(c)
-                body = etree.tostring(root)
-            zout.writestr(item, body)
-    return out
+    def cut(ssd):
+        root = etree.fromstring(ssd)
+        cons = root.find("ssd:System/ssd:Connections", NS)
+        for c in cons.findall("ssd:Connection", NS):
+            if c.get("endConnector") in ("v_base", "v_a"):
+                cons.remove(c)
+        return etree.tostring(root)
+
+    return _edited(path, out, cut)
 
 
 @pytest.mark.parametrize("assembly, body_s", [("monolithic", "car.s_body"),

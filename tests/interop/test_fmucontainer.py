@@ -40,11 +40,11 @@ import logging
 import shutil
 import subprocess
 import sys
-import zipfile
 from pathlib import Path
 
 import fmpy
 import pytest
+from interop_helpers import edited_copy
 
 from mountfmi import data, mounts
 from mountfmi.container import QUARTER_CAR_CONNECTIONS
@@ -218,12 +218,7 @@ def test_the_fmutool_command_passes(sub):
 def test_fmutool_check_bites(tmp_path, monkeypatch):
     """Two variables of one name are an error to it (FMI 2.0 2.2.7)."""
     monkeypatch.setattr(fmt_checker, "xmlschema", _SchemasOnce)
-    src, bad = FMU_DIR / "Body.fmu", tmp_path / "Body.fmu"
-    with zipfile.ZipFile(src) as zin, zipfile.ZipFile(bad, "w") as zout:
-        for item in zin.infolist():
-            body = zin.read(item)
-            if item.filename == "modelDescription.xml":
-                body = body.replace(b'name="mass.flange_a.s"', b'name="mass.s"', 1)
-            zout.writestr(item, body)
+    bad = edited_copy(FMU_DIR / "Body.fmu", tmp_path / "Body.fmu",
+                      lambda md: md.replace(b'name="mass.flange_a.s"', b'name="mass.s"', 1))
     errors = fmutool_check(bad)
     assert any("Name 'mass.s' is used by several variables" in e for e in errors), errors

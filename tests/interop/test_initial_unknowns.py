@@ -19,11 +19,11 @@ from __future__ import annotations
 
 import dataclasses
 import xml.etree.ElementTree as ET
-import zipfile
 from pathlib import Path
 
 import numpy as np
 import pytest
+from interop_helpers import edited_copy
 
 from mountfmi import data
 from mountfmi.fmu import instantiate, open_fmu, read_entry
@@ -214,13 +214,9 @@ def test_the_check_catches_a_false_declaration(tmp_path, old, new, says):
     md = read_entry(FMU_DIR / "Body.fmu")
     init = md[md.index(b"<InitialUnknowns>"):]
     assert old in init
-    doctored = tmp_path / "Body.fmu"
-    with zipfile.ZipFile(FMU_DIR / "Body.fmu") as zin, zipfile.ZipFile(doctored, "w") as zout:
-        for item in zin.infolist():
-            body = zin.read(item)
-            if item.filename == "modelDescription.xml":
-                head, tail = body.split(b"<InitialUnknowns>")
-                body = head + b"<InitialUnknowns>" + tail.replace(old, new, 1)
-            zout.writestr(item, body)
-    problems = check(doctored)
+    def edit(body):
+        head, tail = body.split(b"<InitialUnknowns>")
+        return head + b"<InitialUnknowns>" + tail.replace(old, new, 1)
+
+    problems = check(edited_copy(FMU_DIR / "Body.fmu", tmp_path / "Body.fmu", edit))
     assert any(says in p for p in problems), problems

@@ -21,9 +21,9 @@ from __future__ import annotations
 import json
 import re
 import xml.etree.ElementTree as ET
-import zipfile
 
 import pytest
+from interop_helpers import edited_copy
 
 from mountfmi import data, excitation as ex, rig, twomass
 from mountfmi.cosim.assembly import SOURCE_ENVELOPE, base_source
@@ -104,15 +104,11 @@ def test_internal_parameters_are_calculated_ones_with_their_meaning():
 
 def test_the_check_sees_an_undocumented_parameter(tmp_path):
     """The check bites: the FMUs as built before (s_rel0 a parameter) fail it."""
-    src, bad = FMU_DIR / "SeriesMount.fmu", tmp_path / "SeriesMount.fmu"
-    with zipfile.ZipFile(src) as zin, zipfile.ZipFile(bad, "w") as zout:
-        for item in zin.infolist():
-            body = zin.read(item)
-            if item.filename == "modelDescription.xml":
-                body = re.sub(rb'(name="mount.springK.s_rel0"[^>]*?)causality="calculatedParameter"'
-                              rb' variability="fixed" initial="calculated"',
-                              rb'\1causality="parameter" variability="fixed" initial="exact"',
-                              body)
-            zout.writestr(item, body)
+    def edit(body):
+        return re.sub(rb'(name="mount.springK.s_rel0"[^>]*?)causality="calculatedParameter"'
+                      rb' variability="fixed" initial="calculated"',
+                      rb'\1causality="parameter" variability="fixed" initial="exact"', body)
+
+    bad = edited_copy(FMU_DIR / "SeriesMount.fmu", tmp_path / "SeriesMount.fmu", edit)
     got = interface_parameters(bad)
     assert got - DOCUMENTED["SeriesMount"] == {"mount.springK.s_rel0"}

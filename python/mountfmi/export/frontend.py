@@ -12,7 +12,13 @@ becomes `mount.K = mount.K` (and `d(K=G)` becomes `d.K = d.G` when the inner cla
 `G`).  The instantiation already produced fully qualified names, so the second pass must
 not add a prefix; `_flatten_tree` swaps in a flattener that does exactly that, and a
 binding-equation generator that does the same for modifiers of variables
-(`src(u=u)` would otherwise become `src.u = src.u`).
+(`src(u=u)` would otherwise become `src.u = src.u`).  pymoca also drops the `final` of a
+modifier (`springK(final s_rel0=0)`): `_final_modifiers` and `_final_symbols` keep it.
+
+Modelica functions (MLS 12) with an algorithm section of assignments and `for` loops are
+run symbolically where they are called (`_call`): a binding such as BaseRoad's generator
+states, a recursion over an array, is a function call in plain Modelica, since a binding
+that depends on itself is refused by other tools (MLS 7.2.3).
 """
 from __future__ import annotations
 
