@@ -206,26 +206,10 @@ def fmu_bundle(out: Path, epoch: int) -> Path:
             path = write_ssp(quarter_car(name, "stitched", fmu_dir=fmus),
                              Path(tmp) / f"quarter-car-{name}.ssp", name=f"QuarterCar_{name}",
                              start_time=0.0, stop_time=10.0)
-            entries[f"{top}ssp/{path.name}"] = _normalised_zip(path.read_bytes(), epoch)
+            entries[f"{top}ssp/{path.name}"] = path.read_bytes()
             ssps.append(path.name)
     entries[f"{top}README.md"] = _fmu_readme(manifest, ssps).encode()
     return _write_zip(out / f"mountfmi-{__version__}-fmus.zip", entries, epoch)
-
-
-def _normalised_zip(blob: bytes, epoch: int) -> bytes:
-    """The same zip with sorted entries, one date and fixed modes (an SSP written now)."""
-    import io
-    src = zipfile.ZipFile(io.BytesIO(blob))
-    buf = io.BytesIO()
-    date = _zip_date(epoch)
-    with zipfile.ZipFile(buf, "w") as z:
-        for name in sorted(src.namelist()):
-            info = zipfile.ZipInfo(name, date)
-            info.compress_type = zipfile.ZIP_DEFLATED
-            info.create_system = 3
-            info.external_attr = 0o100644 << 16
-            z.writestr(info, src.read(name), compresslevel=9)
-    return buf.getvalue()
 
 
 def modelica_bundle(out: Path, epoch: int) -> Path:

@@ -254,3 +254,14 @@ def test_a_generic_ssp_run_of_the_parallel_mount_matches_the_closed_form(tmp_pat
     cut = _without_velocity_connection(path, tmp_path / "cut.ssp")
     T_cut = _generic_T(cut, signal, body_s, 2e-3)
     assert abs(T_cut / exact - 1) > 100 * GENERIC_TOL, (T_cut, exact)
+
+
+def test_write_ssp_gives_the_same_bytes_for_the_same_assembly(tmp_path):
+    """A release ships SSP files: the same assembly must give the same file (no clock in
+    the entries, a fixed order)."""
+    import time
+    from mountfmi.cosim import quarter_car
+    a = write_ssp(quarter_car("series", "stitched"), tmp_path / "a.ssp")
+    time.sleep(2.1)                        # the zip's clock has a 2 s resolution
+    b = write_ssp(quarter_car("series", "stitched"), tmp_path / "b.ssp")
+    assert a.read_bytes() == b.read_bytes()

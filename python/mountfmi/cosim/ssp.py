@@ -58,6 +58,7 @@ NS = {
     "ssv": "http://ssp-standard.org/SSP1/SystemStructureParameterValues",
 }
 MF_NS = "urn:mountfmi:ssp"
+_ZIP_DATE = (1980, 1, 1, 0, 0, 0)     # entries dated as in the FMUs: the bytes follow the content
 SIGNAL_ANNOTATION = "org.mountfmi.signal"
 DERIVATIVE_ANNOTATION = "org.mountfmi.derivative"
 ALIASES_ANNOTATION = "org.mountfmi.aliases"
@@ -303,12 +304,16 @@ def write_ssp(assembly: Assembly, path: str | os.PathLike, *, parameters: str = 
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(path.name + ".part")
     try:
-        with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as z:
-            z.writestr("SystemStructure.ssd", ssd)
-            if ssv_bytes is not None:
-                z.writestr("resources/parameters.ssv", ssv_bytes)
-            for src, res in resources.items():
-                z.write(src, res)
+        entries = {"SystemStructure.ssd": ssd}
+        if ssv_bytes is not None:
+            entries["resources/parameters.ssv"] = ssv_bytes
+        entries.update({res: Path(src).read_bytes() for src, res in resources.items()})
+        with zipfile.ZipFile(tmp, "w") as z:
+            for name in sorted(entries):      # the same assembly gives the same bytes
+                info = zipfile.ZipInfo(name, _ZIP_DATE)
+                info.compress_type = zipfile.ZIP_DEFLATED
+                info.external_attr = 0o644 << 16
+                z.writestr(info, entries[name])
         os.replace(tmp, path)
     except BaseException:
         with contextlib.suppress(OSError):
