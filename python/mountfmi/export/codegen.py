@@ -564,11 +564,11 @@ def _catalogue_xml(iface, described: dict | None) -> None:
 
 
 def _model_description(m: ExplicitModel, identifier: str, rows, sparsity, guid: str,
-                       sources: list[str], generation_tool: str,
+                       sources: list[str], about: dict[str, str],
                        described: dict | None = None) -> str:
     root = ET.Element("fmiModelDescription", {
         "fmiVersion": "2.0", "modelName": m.name, "guid": guid,
-        "description": m.description, "generationTool": generation_tool,
+        "description": m.description, **about,
         "variableNamingConvention": "structured", "numberOfEventIndicators": "0",
     })
     common = {"modelIdentifier": identifier, "canGetAndSetFMUstate": "true",
@@ -661,7 +661,7 @@ def _model_description(m: ExplicitModel, identifier: str, rows, sparsity, guid: 
 
 
 def _model_description3(m: ExplicitModel, identifier: str, rows, sparsity, token: str,
-                        generation_tool: str, described: dict | None = None) -> str:
+                        about: dict[str, str], described: dict | None = None) -> str:
     """FMI 3.0 modelDescription.xml: the same variables and value references as FMI 2
     (vr = position in the variable table) plus the independent variable `time` at
     vr = len(rows); ModelStructure refers to value references.  A Modelica array (FMI 2:
@@ -670,7 +670,7 @@ def _model_description3(m: ExplicitModel, identifier: str, rows, sparsity, token
     time_vr = len(rows)
     root = ET.Element("fmiModelDescription", {
         "fmiVersion": "3.0", "modelName": m.name, "instantiationToken": token,
-        "description": m.description, "generationTool": generation_tool,
+        "description": m.description, **about,
         "variableNamingConvention": "structured",
     })
     common = {"modelIdentifier": identifier, "canGetAndSetFMUState": "true",
@@ -784,16 +784,18 @@ def _guid(*parts: str) -> str:
 
 
 def generate(m: ExplicitModel, identifier: str, sources: list[str],
-             generation_tool: str, runtime_digest: str = "",
+             about: dict[str, str], runtime_digest: str = "",
              described: dict | None = None) -> GeneratedModel:
     """Generate model.c and modelDescription.xml; the GUID hashes both (and the runtime).
-    `described`: the catalogue entry ({"catalogue", "linear", "transfer"}, see
-    `_catalogue_xml`), None for a class outside the catalogue."""
+    `about`: the fmiModelDescription's author, version, copyright, license and
+    generationTool (metadata.About.attributes); `described`: the catalogue entry
+    ({"catalogue", "linear", "transfer"}, see `_catalogue_xml`), None for a class outside
+    the catalogue."""
     rows = variable_table(m)
     _, sparsity = _functions(m)
     placeholder = "{00000000-0000-0000-0000-000000000000}"
     c0 = _model_c(m, identifier, rows, placeholder)
-    x0 = _model_description(m, identifier, rows, sparsity, placeholder, sources, generation_tool,
+    x0 = _model_description(m, identifier, rows, sparsity, placeholder, sources, about,
                             described)
     guid = _guid(c0, x0, runtime_digest)
     return GeneratedModel(
@@ -803,7 +805,7 @@ def generate(m: ExplicitModel, identifier: str, sources: list[str],
         guid=guid, variables=rows)
 
 
-def generate3(m: ExplicitModel, identifier: str, sources: list[str], generation_tool: str,
+def generate3(m: ExplicitModel, identifier: str, sources: list[str], about: dict[str, str],
               runtime_digest: str = "", described: dict | None = None) -> GeneratedModel:
     """The FMI 3.0 variant: the same generated equations and variable table as
     `generate` (model.c differs only by the `time` row and the token), an FMI 3
@@ -813,7 +815,7 @@ def generate3(m: ExplicitModel, identifier: str, sources: list[str], generation_
     _, sparsity = _functions(m)
     placeholder = "{00000000-0000-0000-0000-000000000000}"
     c0 = _model_c(m, identifier, rows, placeholder, time_row=True)
-    x0 = _model_description3(m, identifier, rows, sparsity, placeholder, generation_tool,
+    x0 = _model_description3(m, identifier, rows, sparsity, placeholder, about,
                              described)
     bd = build_description(identifier, sources, m.description)
     token = _guid(c0, x0, bd, runtime_digest)

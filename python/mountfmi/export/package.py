@@ -46,7 +46,7 @@ import casadi
 import fmpy
 import pymoca
 
-from . import catalogue, codegen, frontend, structure, toolchain, transfer
+from . import catalogue, codegen, docpage, frontend, metadata, structure, toolchain, transfer
 
 __all__ = ["BuildError", "BuildResult", "build_fmu", "build_all", "list_models", "read_catalogue",
            "library_hash", "exporter_hash", "RUNTIME_DIR", "DEFAULT_LIBRARY",
@@ -61,6 +61,7 @@ DEFAULT_PACKAGE = "MountFMI.FMUs"
 FMI3_SUBDIR = "fmi3"        # FMI 3 variants live in <out>/fmi3/<Model>.fmu
 MANIFEST_KEY3 = "fmi3_models"
 _ZIP_DATE = (1980, 1, 1, 0, 0, 0)
+_ZIP_METHOD = zipfile.ZIP_STORED   # see _zip
 _HEADERS = ("fmi2Functions.h", "fmi2FunctionTypes.h", "fmi2TypesPlatform.h",
             "fmi3Functions.h", "fmi3FunctionTypes.h", "fmi3PlatformTypes.h")
 
@@ -184,17 +185,18 @@ def _describe(name: str, explicit: structure.ExplicitModel, cat: catalogue.Catal
 
 
 def _generate(explicit: structure.ExplicitModel, identifier: str, runtime: dict[str, str],
-              runtime_digest: str, fmi_version: int, described: dict | None = None):
-    tool = f"MountFMI exporter (pymoca {pymoca.__version__}, casadi {casadi.__version__})"
+              runtime_digest: str, fmi_version: int, described: dict | None,
+              about: metadata.About):
+    attrs = about.attributes()
     if fmi_version == 2:
         c_sources = ["model.c"] + sorted(k for k in runtime if k.endswith(".c"))
-        gen = codegen.generate(explicit, identifier, c_sources, tool, runtime_digest, described)
+        gen = codegen.generate(explicit, identifier, c_sources, attrs, runtime_digest, described)
         return gen, {"model.c": gen.model_c, **runtime,
                      "CMakeLists.txt": cmakelists(identifier, c_sources, 2)}
     # FMI 3: the same runtime without the FMI 2 glue and headers, plus buildDescription.xml
     files3 = {k: v for k, v in runtime.items() if not k.startswith("fmi2")}
     c_sources = ["model.c"] + sorted(k for k in files3 if k.endswith(".c"))
-    gen = codegen.generate3(explicit, identifier, c_sources, tool, runtime_digest, described)
+    gen = codegen.generate3(explicit, identifier, c_sources, attrs, runtime_digest, described)
     return gen, {"model.c": gen.model_c, **files3, "buildDescription.xml": gen.build_description,
                  "CMakeLists.txt": cmakelists(identifier, c_sources, 3)}
 
@@ -426,12 +428,16 @@ def _compile_targets(files, identifier, workdir, extra_flags, fmi_version, targe
 
 
 def _zip(path: Path, entries: dict[str, bytes]) -> None:
+    """The FMU's zip: sorted entries, fixed dates and modes, and every entry *stored*
+    (not deflated): successive builds then differ in a few bytes where their contents do,
+    which git deltas to almost nothing, where deflate's output changes after the first
+    changed byte of each entry.  The wheel and the release archive deflate the FMUs again."""
     tmp = path.with_suffix(".fmu.tmp")
-    with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as z:
+    with zipfile.ZipFile(tmp, "w", _ZIP_METHOD) as z:
         for name in sorted(entries):
             info = zipfile.ZipInfo(name, date_time=_ZIP_DATE)
             info.external_attr = 0o644 << 16
-            info.compress_type = zipfile.ZIP_DEFLATED
+            info.compress_type = _ZIP_METHOD
             z.writestr(info, entries[name])
     os.replace(tmp, path)  # never leave a half-written FMU behind
 
@@ -441,10 +447,20 @@ def _resources(explicit: structure.ExplicitModel) -> dict[str, str]:
     return dict(explicit.table["resources"]) if explicit.table else {}
 
 
-def _documentation(explicit: structure.ExplicitModel) -> str:
-    info = explicit.info or f"<p>{explicit.description}</p>"
-    return (f"<html><head><title>{explicit.name}</title></head><body>"
-            f"<h1>{explicit.name}</h1><p>{explicit.description}</p>{info}</body></html>\n")
+def _entries(gen: codegen.GeneratedModel, explicit: structure.ExplicitModel,
+             files: dict[str, str], about: metadata.About, family: dict | None) -> dict[str, bytes]:
+    """Every entry of the FMU but its binaries: the modelDescription, the documentation
+    page and the licence, resources/ and sources/ (what check_fresh compares without a
+    compiler)."""
+    try:
+        page = docpage.page(gen.model_description, explicit.info, family)
+    except docpage.DocumentationError as exc:
+        raise BuildError(str(exc)) from None
+    return {"modelDescription.xml": gen.model_description.encode(),
+            docpage.PAGE_ENTRY: page.encode(),
+            metadata.LICENSE_ENTRY: about.license_text.encode(),
+            **{f"resources/{k}": v.encode() for k, v in _resources(explicit).items()},
+            **{f"sources/{k}": v.encode() for k, v in files.items()}}
 
 
 def build_fmu(name: str, tree, out_dir: Path, extra_flags=(), fmi_version: int = 2,
@@ -462,7 +478,8 @@ def _version_dir(out_dir: Path, fmi_version: int) -> Path:
 
 def _prepare(name: str, tree, versions=(2,), cat: catalogue.Catalogue | None = None):
     """Front end and catalogue once, then the sources of every requested FMI version:
-    [(name, generated, explicit model, files, seconds, described)]."""
+    [(name, generated, explicit model, files, seconds, described, entries)], `entries`
+    the FMU's entries but its binaries (`_entries`)."""
     t0 = time.perf_counter()
     if cat is None:
         cat = read_catalogue(tree, name.rsplit(".", 1)[0])
@@ -471,18 +488,26 @@ def _prepare(name: str, tree, versions=(2,), cat: catalogue.Catalogue | None = N
     identifier = name.rsplit(".", 1)[-1]
     explicit = _explicit(name, tree)
     described = _describe(name, explicit, cat)
+    try:
+        about = metadata.about()
+    except metadata.MetadataError as exc:
+        raise BuildError(str(exc)) from None
+    decl = cat.get(name)
+    family = cat.mounts().get(decl.mount) if decl is not None and decl.mount else None
     t_front = time.perf_counter() - t0
     out = []
     for v in versions:
         t1 = time.perf_counter()
-        gen, files = _generate(explicit, identifier, runtime, digest, v, described)
-        out.append((name, gen, explicit, files, t_front + time.perf_counter() - t1, described))
+        gen, files = _generate(explicit, identifier, runtime, digest, v, described, about)
+        entries = _entries(gen, explicit, files, about, family)
+        out.append((name, gen, explicit, files, t_front + time.perf_counter() - t1, described,
+                    entries))
     return out
 
 
 def _finish(prepared, out_dir: Path, extra_flags=(), targets=tuple(toolchain.TARGETS)) -> BuildResult:
     """Compile and zip: the part that runs in parallel (it is subprocess-bound)."""
-    name, gen, explicit, files, seconds, described = prepared
+    name, gen, explicit, files, seconds, described, entries = prepared
     t0 = time.perf_counter()
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -492,14 +517,10 @@ def _finish(prepared, out_dir: Path, extra_flags=(), targets=tuple(toolchain.TAR
         raise BuildError(f"{gen.model_identifier}: none of the chosen platforms has an FMI "
                          f"{gen.fmi_version} binaries folder")
     with tempfile.TemporaryDirectory(prefix="mountfmi-build-") as tmp:
-        entries = {"modelDescription.xml": gen.model_description.encode(),
-                   "documentation/index.html": _documentation(explicit).encode(),
-                   **{f"resources/{k}": v.encode() for k, v in _resources(explicit).items()}}
-        entries.update(_compile(files, gen.model_identifier, Path(tmp), extra_flags,
-                                gen.fmi_version, targets))
-        entries.update({f"sources/{k}": v.encode() for k, v in files.items()})
+        binaries = _compile(files, gen.model_identifier, Path(tmp), extra_flags,
+                            gen.fmi_version, targets)
         path = out_dir / f"{gen.model_identifier}.fmu"
-        _zip(path, entries)
+        _zip(path, {**entries, **binaries})
     left = codegen.platform_math(gen.model_c)
     if left:
         print(f"warning: {gen.model_identifier} calls {', '.join(left)} from the platform's C "
@@ -530,9 +551,14 @@ def generator() -> dict:
 
 
 def built_from(library: Path = DEFAULT_LIBRARY) -> dict:
-    """What the FMUs were last built from: the library and the exporter (one record for
-    the whole folder, so a rebuild that leaves the FMUs as they are changes two lines)."""
-    return {"library_sha256": library_hash(library), "exporter_sha256": exporter_hash()}
+    """What the FMUs were last built from: the library, the exporter, the package's
+    version and its licence (all go into every FMU; one record for the whole folder, so a
+    rebuild that leaves the FMUs as they are changes a few lines, and a version bump
+    makes the folder stale)."""
+    from .. import __version__
+    return {"version": __version__, "library_sha256": library_hash(library),
+            "exporter_sha256": exporter_hash(),
+            "license_sha256": hashlib.sha256(metadata.about().license_text.encode()).hexdigest()}
 
 
 def _entry_of(path: Path, name: str, guid: str, states: list[str],
@@ -677,15 +703,12 @@ def check_fresh(fmu_dir: Path = DEFAULT_OUT, library: Path = DEFAULT_LIBRARY,
             continue
         stale = {}
         for prep in _prepare(name, tree, present, cat):
-            _, gen, explicit, files, _, described = prep
+            _, gen, explicit, files, _, described, expected = prep
             v, path = gen.fmi_version, paths[gen.fmi_version]
-            expected = {"modelDescription.xml": gen.model_description,
-                        **{f"sources/{k}": text for k, text in files.items()},
-                        **{f"resources/{k}": text for k, text in _resources(explicit).items()}}
             with zipfile.ZipFile(path) as z:
                 names = set(z.namelist())
-                differ = [e for e, text in expected.items()
-                          if e not in names or z.read(e).decode(errors="replace") != text]
+                differ = [e for e, data in expected.items()
+                          if e not in names or z.read(e) != data]
             if differ:
                 stale[v] = differ
             else:
@@ -789,7 +812,8 @@ def _check_manifest(fmu_dir: Path, entries_now: dict, fix_for, known: set | None
                        "them (pip install -e '.[build]') and run `python -m mountfmi build`")
         elif not (others or out) and manifest.get("built_from") != built_from(library):
             # (only when nothing else is stale: the fix of the other lines refreshes it)
-            out.append("manifest.json: \"built_from\" is not the library and exporter now "
+            out.append("manifest.json: \"built_from\" is not the library, exporter, version "
+                       "and licence now "
                        "(the FMUs are byte-fresh; the record of what built them is not) -- run "
                        "`python -m mountfmi build`")
     return out
