@@ -33,7 +33,8 @@ def _rel(a, b):
     return np.max(np.abs(a - b) / np.abs(b))
 
 
-@pytest.mark.parametrize("path", sorted(FMUS.glob("*.fmu")), ids=lambda p: p.stem)
+@pytest.mark.parametrize("path", sorted(FMUS.glob("*.fmu")) + sorted(FMUS.glob("fmi3/*.fmu")),
+                         ids=lambda p: p.relative_to(FMUS).as_posix())
 def test_every_fmu_validates(path):
     assert validate_fmu(str(path)) == []
 

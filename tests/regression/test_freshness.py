@@ -102,8 +102,8 @@ def test_generated_code_does_not_depend_on_the_hash_seed():
 
 def test_the_whole_manifest_is_what_a_build_writes(tmp_path, monkeypatch):
     """The manifest is the catalogue: besides each entry, its record of what built the
-    folder ("built_from": library and exporter) and of the pinned tools ("generator") are
-    checked, and no entry carries a field a build does not write."""
+    folder ("built_from": library, exporter, version and licence) and of the pinned tools
+    ("generator") are checked, and no entry carries a field a build does not write."""
     import json
     fmus = tmp_path / "fmus"
     (fmus / "fmi3").mkdir(parents=True)
@@ -127,9 +127,9 @@ def test_the_whole_manifest_is_what_a_build_writes(tmp_path, monkeypatch):
     assert manifest["built_from"] == package.built_from()
     assert all("exporter_sha256" not in e for e in manifest["models"].values())
     problems = check(lambda m: m["built_from"].update(exporter_sha256="0" * 64))
-    assert problems == ['manifest.json: "built_from" is not the library and exporter now (the '
-                        'FMUs are byte-fresh; the record of what built them is not) -- run '
-                        '`python -m mountfmi build`']
+    assert problems == ['manifest.json: "built_from" is not the library, exporter, version and '
+                        'licence now (the FMUs are byte-fresh; the record of what built them is '
+                        'not) -- run `python -m mountfmi build`']
     problems = check(lambda m: m["generator"].update(sympy="1.0"))
     assert len(problems) == 1 and "sympy 1.0 (installed: 1.14.0)" in problems[0]
     problems = check(lambda m: m["models"]["Body"].update(library_sha256="x"))
