@@ -166,9 +166,9 @@ class LoadedFMU:
 # An FMU is refused, from its central directory and before anything is extracted or read,
 # when it exceeds one of these; each can be raised (or lowered) with the environment
 # variable next to it (a number of bytes or characters, optionally with a K, M or G suffix
-# for KiB, MiB, GiB).  The defaults are far above any real FMU (the shipped ones have 23-24
-# entries, under 1.1 MB uncompressed and modelDescriptions under 40 KB, for 5 platforms)
-# and far below what fills a disk or the memory.
+# for KiB, MiB, GiB).  The defaults are far above any real FMU (the shipped ones have 25-27
+# entries, stored, under 3 MB uncompressed and modelDescriptions under 400 KB, for 5
+# platforms) and far below what fills a disk or the memory.
 MAX_BYTES = 512 * 2**20              # MOUNTFMI_FMU_MAX_BYTES: total uncompressed size
 MAX_ENTRIES = 10_000                 # MOUNTFMI_FMU_MAX_ENTRIES: entries in the zip
 MAX_MODEL_DESCRIPTION_BYTES = 64 * 2**20  # MOUNTFMI_FMU_MAX_MD_BYTES: modelDescription.xml
