@@ -137,11 +137,13 @@ class _Variable:
     max: str
     size: str = ""                   # FMI 3 array dimensions ("3" or "2x3"), else ""
     kind: str = ""                   # what a local is: state, derivative of x, ...
+    derivative_of: str = ""          # an input declared the derivative of another input
 
 
 def _variables(root: ET.Element) -> list[_Variable]:
     """Every variable of an FMI 2 or FMI 3 modelDescription, in its order."""
     fmi3 = root.get("fmiVersion", "").startswith("3")
+    input_of = {el.get("derivative"): el.get("input") for el in root.iter("InputDerivative")}
     elements = list(root.find("ModelVariables"))
     attrs = [dict(el.attrib) if fmi3 else {**el.attrib, **el[0].attrib} for el in elements]
     by_ref = ({a["valueReference"]: a["name"] for a in attrs} if fmi3
@@ -160,7 +162,7 @@ def _variables(root: ET.Element) -> list[_Variable]:
         dims = [d.get("start") or d.get("valueReference", "?") for d in el.findall("Dimension")]
         out.append(_Variable(a["name"], causality, a.get("description", ""), a.get("unit", ""),
                              a.get("start", ""), a.get("min", ""), a.get("max", ""),
-                             "x".join(dims), kind))
+                             "x".join(dims), kind, input_of.get(a["name"], "")))
     return out
 
 
@@ -226,76 +228,48 @@ def _fraction(num: list[str], den: list[str], variable: str) -> str:
     return f"{wrap(n)} / {wrap(d)}"
 
 
-def _variable_table(section: ET.Element, table_id: str, rows: list[_Variable],
-                    columns: tuple[str, ...], extra=None) -> None:
+def _variable_table(parent: ET.Element, table_id: str, rows: list[_Variable],
+                    columns: tuple[str, ...]) -> None:
     if not rows:
-        _sub(section, "p", "None.")
+        _sub(parent, "p", "None.")
         return
-    table = _sub(section, "table", id=table_id)
+    table = _sub(parent, "table", id=table_id)
     head = _sub(_sub(table, "thead"), "tr")
     for c in columns:
         _sub(head, "th", c)
     body = _sub(table, "tbody")
     for v in rows:
         tr = _sub(body, "tr")
-        name = _sub(tr, "td")
-        _code(name, v.name, f"[{v.size}]" if v.size else None)
+        _code(_sub(tr, "td"), v.name, f"[{v.size}]" if v.size else None)
         cells = {"Unit": v.unit, "Start": v.start, "Default": v.start, "Min": v.min,
-                 "Max": v.max, "Description": v.description, "Kind": v.kind}
+                 "Max": v.max, "Derivative of": v.derivative_of, "Description": v.description,
+                 "Kind": v.kind}
         for c in columns[1:]:
-            _sub(tr, "td", extra(v) if c not in cells else cells[c] or None)
+            _sub(tr, "td", cells[c] or None)
 
 
-# --------------------------------------------------------------------------- the page
+# --------------------------------------------------------------------------- the sections
 
-def page(model_description: str, info: str = "", family: dict | None = None) -> str:
-    """The HTML5 page of the FMU whose modelDescription.xml is `model_description`.
-
-    `info`: the Modelica class's info annotation (HTML); `family`: the class's mount in the
-    catalogue ({"description", "forceElement", "quarterCar", ...}: Catalogue.mounts()),
-    None outside it."""
-    md = ET.fromstring(model_description)
-    fmi3 = md.get("fmiVersion", "").startswith("3")
-    cls = md.get("modelName", "")
-    interfaces = [el for el in md if el.tag in _INTERFACES]
-    ident = interfaces[0].get("modelIdentifier") if interfaces else cls.rsplit(".", 1)[-1]
-    described = catalogue.from_model_description(model_description)
-    variables = _variables(md)
-    derivative_of = {el.get("derivative"): el.get("input") for el in md.iter("InputDerivative")}
-    version = md.get("version", "")
-
-    html = ET.Element("html", lang="en")
-    head = _sub(html, "head")
-    _sub(head, "meta", charset="utf-8")
-    _sub(head, "meta", name="viewport", content="width=device-width, initial-scale=1")
-    _sub(head, "meta", name="generator", content=md.get("generationTool", ""))
-    _sub(head, "title", f"{ident} (FMI {md.get('fmiVersion')}): {md.get('description', '')}")
-    _sub(head, "style", _CSS)
-    body = _sub(html, "body")
-    header = _sub(body, "header")
-    _sub(header, "h1", ident)
-    _sub(header, "p", md.get("description") or None, class_="description")
-    main = _sub(body, "main")
-
-    about = _sub(main, "section", id="about")
-    _sub(about, "h2", "About this FMU")
-    facts = _sub(about, "dl", class_="facts")
+def _about(main: ET.Element, md: ET.Element, ident: str, described: dict | None) -> None:
+    sec = _sub(main, "section", id="about")
+    _sub(sec, "h2", "About this FMU")
+    facts = _sub(sec, "dl", class_="facts")
 
     def fact(term: str, text: str | None = None) -> ET.Element:
         _sub(facts, "dt", term)
         return _sub(facts, "dd", text)
 
-    _code(fact("Modelica class"), cls)
+    fmi3 = md.get("fmiVersion", "").startswith("3")
+    _code(fact("Modelica class"), md.get("modelName", ""))
     fact("FMI version", f"{md.get('fmiVersion')}: "
-         + ", ".join(_INTERFACES[el.tag] for el in interfaces))
+         + ", ".join(_INTERFACES[el.tag] for el in md if el.tag in _INTERFACES))
     _code(fact("Model identifier"), ident)
     _code(fact("Instantiation token" if fmi3 else "GUID"),
           md.get("instantiationToken" if fmi3 else "guid", ""))
     for term, key in (("Version", "version"), ("Author", "author"), ("Copyright", "copyright")):
         fact(term, md.get(key) or None)
-    licence = fact("Licence", f"{md.get('license', '')}: ")
     href = posixpath.relpath(metadata.LICENSE_ENTRY, posixpath.dirname(PAGE_ENTRY))
-    _sub(licence, "a", href, href=href)
+    _sub(fact("Licence", f"{md.get('license', '')}: "), "a", href, href=href)
     fact("Generated by", md.get("generationTool") or None)
     exp = md.find("DefaultExperiment")
     if exp is not None:
@@ -311,70 +285,67 @@ def page(model_description: str, info: str = "", family: dict | None = None) -> 
             text += f" (signal {decl['signal']})"
         fact("Catalogue", text)
 
-    if info.strip():
-        model = _sub(main, "section", id="model")
-        _sub(model, "h2", "The model")
-        info_div = _sub(model, "div")   # filled after the indentation (see _indent)
-    else:
-        info_div = None
 
-    tf = (described or {}).get("transfer")
-    if tf or (described or {}).get("linear") is False:
-        sec = _sub(main, "section", id="transfer-function")
-        _sub(sec, "h2", "Transfer function")
-        if not tf:
-            _sub(sec, "p", "The model is nonlinear: it has no transfer function.")
+# what a transfer function says of the quarter car: (the FMU of the mount that documents
+# the other one, the relation)
+_RELATION = {transfer.DYNAMIC_STIFFNESS: ("quarterCar", "A body of mass M on this mount has "
+                                          "T(s) = k(s) / (M·s² + k(s))"),
+             transfer.TRANSMISSIBILITY: ("forceElement", "With k(s) the dynamic stiffness of "
+                                         "its mount, T(s) = k(s) / (M·s² + k(s))")}
+
+
+def _transfer_function(main: ET.Element, described: dict, ident: str,
+                       family: dict | None) -> None:
+    sec = _sub(main, "section", id="transfer-function")
+    _sub(sec, "h2", "Transfer function")
+    tf = described["transfer"]
+    if not tf:
+        _sub(sec, "p", "The model is nonlinear: it has no transfer function.")
+        return
+    sym, what = _SYMBOL.get(tf["of"], (tf["of"], _words(tf["of"])))
+    var, num, den = tf["variable"], tf["numerator"], tf["denominator"]
+    p = _sub(sec, "p", f"The exact {what}, derived by the exporter from the model's linear "
+             "equations (")
+    _code(p, tf["definition"], ", Laplace variable ")
+    _code(p, var, "):")
+    _sub(sec, "p", f"{sym}({var}) = {_fraction(num, den, var)}", class_="formula")
+    table = _sub(sec, "table", id="transfer-coefficients")
+    tr = _sub(_sub(table, "thead"), "tr")
+    for c in ("Power of " + var, "Numerator", "Denominator"):
+        _sub(tr, "th", c)
+    tb = _sub(table, "tbody")
+    for power in range(max(len(num), len(den)) - 1, -1, -1):
+        tr = _sub(tb, "tr")
+        _sub(tr, "td", str(power))
+        for coefs in (num, den):
+            cell = _sub(tr, "td")
+            if power < len(coefs):
+                _code(cell, coefs[len(coefs) - 1 - power])
+    if tf["of"] in _RELATION:
+        role, text = _RELATION[tf["of"]]
+        p = _sub(sec, "p", text)
+        other = (family or {}).get(role)
+        if other and other != ident:
+            p.text += f"; the {_words(role)} FMU "
+            _code(p, other, " documents it, derived from its own equations.")
         else:
-            sym, what = _SYMBOL.get(tf["of"], (tf["of"], _words(tf["of"])))
-            var = tf["variable"]
-            p = _sub(sec, "p", f"The exact {what}, derived by the exporter from the model's "
-                     "linear equations (")
-            _code(p, tf["definition"], ", Laplace variable ")
-            _code(p, var, "):")
-            _sub(sec, "p", f"{sym}({var}) = {_fraction(tf['numerator'], tf['denominator'], var)}",
-                 class_="formula")
-            table = _sub(sec, "table", id="transfer-coefficients")
-            tr = _sub(_sub(table, "thead"), "tr")
-            for c in ("Power of " + var, "Numerator", "Denominator"):
-                _sub(tr, "th", c)
-            tb = _sub(table, "tbody")
-            num, den = tf["numerator"], tf["denominator"]
-            for power in range(max(len(num), len(den)) - 1, -1, -1):
-                tr = _sub(tb, "tr")
-                _sub(tr, "td", str(power))
-                for coefs in (num, den):
-                    k = len(coefs) - 1 - power
-                    cell = _sub(tr, "td")
-                    if k >= 0:
-                        _code(cell, coefs[k])
-            others = {r: i for r, i in (family or {}).items()
-                      if r in catalogue.MOUNT_ROLES and i and i != ident}
-            relation = {transfer.DYNAMIC_STIFFNESS: ("quarterCar", "A body of mass M on this "
-                                                    "mount has T(s) = k(s) / (M·s² + k(s))"),
-                        transfer.TRANSMISSIBILITY: ("forceElement", "With k(s) the dynamic "
-                                                    "stiffness of its mount, "
-                                                    "T(s) = k(s) / (M·s² + k(s))")}.get(tf["of"])
-            if relation:
-                p = _sub(sec, "p", relation[1])
-                if relation[0] in others:
-                    p.text += f"; the {_words(relation[0])} FMU "
-                    _code(p, others[relation[0]], " documents it, derived from its own equations.")
-                else:
-                    p.text += "."
+            p.text += "."
 
-    derivatives = lambda v: derivative_of.get(v.name)   # noqa: E731
-    groups = {"inputs": ("Inputs", [v for v in variables if v.causality == "input"],
-                         ("Name", "Unit", "Start", "Min", "Max", "Derivative of", "Description")),
-              "outputs": ("Outputs", [v for v in variables if v.causality == "output"],
-                          ("Name", "Unit", "Min", "Max", "Description")),
-              "parameters": ("Parameters", [v for v in variables if v.causality == "parameter"],
-                             ("Name", "Unit", "Default", "Min", "Max", "Description"))}
-    for table_id, (title, rows, columns) in groups.items():
+
+def _variable_sections(main: ET.Element, variables: list[_Variable]) -> None:
+    """One table a causality (inputs, outputs, parameters), then every other variable."""
+    groups = (("inputs", "Inputs", "input",
+               ("Name", "Unit", "Start", "Min", "Max", "Derivative of", "Description")),
+              ("outputs", "Outputs", "output", ("Name", "Unit", "Min", "Max", "Description")),
+              ("parameters", "Parameters", "parameter",
+               ("Name", "Unit", "Default", "Min", "Max", "Description")))
+    for table_id, title, causality, columns in groups:
         sec = _sub(main, "section", id=f"section-{table_id}")
         _sub(sec, "h2", title)
-        _variable_table(sec, table_id, rows, columns, derivatives)
-    listed = {id(v) for _, rows, _ in groups.values() for v in rows}
-    rest = [v for v in variables if id(v) not in listed]
+        _variable_table(sec, table_id, [v for v in variables if v.causality == causality],
+                        columns)
+    listed = {causality for _, _, causality, _ in groups}
+    rest = [v for v in variables if v.causality not in listed]
     sec = _sub(main, "section", id="section-other-variables")
     _sub(sec, "h2", "Other variables")
     details = _sub(sec, "details")
@@ -383,21 +354,61 @@ def page(model_description: str, info: str = "", family: dict | None = None) -> 
     _variable_table(details, "other-variables", rest,
                     ("Name", "Kind", "Unit", "Start", "Description"))
 
-    project = _sub(main, "section", id="project")
-    _sub(project, "h2", "Where it comes from")
-    p = _sub(project, "p", f"MountFMI {version}, installed with ")
+
+def _project(main: ET.Element, md: ET.Element, ident: str) -> None:
+    version, fmi3 = md.get("version", ""), md.get("fmiVersion", "").startswith("3")
+    sec = _sub(main, "section", id="project")
+    _sub(sec, "h2", "Where it comes from")
+    p = _sub(sec, "p", f"MountFMI {version}, installed with ")
     _code(p, f"pip install mountfmi=={version}", ". This FMU is built from the Modelica class ")
-    _code(p, cls, " of the MountFMI library (")
+    _code(p, md.get("modelName", ""), " of the MountFMI library (")
     _code(p, "modelica/MountFMI/", " in the project's repository, inside the package when "
           "installed); ")
     _code(p, f"python -m mountfmi build{' --fmi 3' if fmi3 else ''} {ident}",
           " rebuilds it, byte for byte with the pinned toolchain.")
-    p = _sub(project, "p", f"Licence: {md.get('license', '')}, the text is ")
+    p = _sub(sec, "p", f"Licence: {md.get('license', '')}, the text is ")
     _code(p, metadata.LICENSE_ENTRY, " in this FMU.")
 
+
+# --------------------------------------------------------------------------- the page
+
+def page(model_description: str, info: str = "", family: dict | None = None) -> str:
+    """The HTML5 page of the FMU whose modelDescription.xml is `model_description`.
+
+    `info`: the Modelica class's info annotation (HTML); `family`: the class's mount in the
+    catalogue ({"description", "forceElement", "quarterCar", ...}: Catalogue.mounts()),
+    None outside it."""
+    md = ET.fromstring(model_description)
+    cls = md.get("modelName", "")
+    fragment = info_fragment(info, cls) if info.strip() else None
+    interfaces = [el for el in md if el.tag in _INTERFACES]
+    ident = interfaces[0].get("modelIdentifier") if interfaces else cls.rsplit(".", 1)[-1]
+    described = catalogue.from_model_description(model_description)
+
+    html = ET.Element("html", lang="en")
+    head = _sub(html, "head")
+    _sub(head, "meta", charset="utf-8")
+    _sub(head, "meta", name="viewport", content="width=device-width, initial-scale=1")
+    _sub(head, "meta", name="generator", content=md.get("generationTool", ""))
+    _sub(head, "title", f"{ident} (FMI {md.get('fmiVersion')}): {md.get('description', '')}")
+    _sub(head, "style", _CSS)
+    body = _sub(html, "body")
+    header = _sub(body, "header")
+    _sub(header, "h1", ident)
+    _sub(header, "p", md.get("description") or None, class_="description")
+    main = _sub(body, "main")
+    _about(main, md, ident, described)
+    info_div = None
+    if fragment is not None:
+        sec = _sub(main, "section", id="model")
+        _sub(sec, "h2", "The model")
+        info_div = _sub(sec, "div")   # filled after the indentation (see _indent)
+    if described and (described["transfer"] or described["linear"] is False):
+        _transfer_function(main, described, ident, family)
+    _variable_sections(main, _variables(md))
+    _project(main, md, ident)
     _indent(html)
     if info_div is not None:   # after _indent: the info's own whitespace stays as written
-        fragment = info_fragment(info, cls)
         info_div.attrib, info_div.text = fragment.attrib, fragment.text
         info_div.extend(list(fragment))
     return "<!DOCTYPE html>\n" + ET.tostring(html, encoding="unicode", method="html") + "\n"

@@ -703,7 +703,7 @@ def check_fresh(fmu_dir: Path = DEFAULT_OUT, library: Path = DEFAULT_LIBRARY,
             continue
         stale = {}
         for prep in _prepare(name, tree, present, cat):
-            _, gen, explicit, files, _, described, expected = prep
+            _, gen, _, _, _, described, expected = prep
             v, path = gen.fmi_version, paths[gen.fmi_version]
             with zipfile.ZipFile(path) as z:
                 names = set(z.namelist())
