@@ -134,8 +134,12 @@ def fmu(request):
     return request.param, infos, entries
 
 
-def test_there_are_fifty_fmus():
-    assert len(ALL) == 50 and len([p for p in ALL if p.parent.name == "fmi3"]) == 25
+def test_every_fmu_of_the_manifest_is_checked():
+    import json
+    manifest = json.loads((FMUS / "manifest.json").read_text())
+    assert IDS == sorted(f"{m}.fmu" for m in manifest["models"]) + sorted(
+        e["path"] for e in manifest["fmi3_models"].values())
+    assert len(IDS) >= 50
 
 
 def test_model_description_carries_the_metadata(fmu):
