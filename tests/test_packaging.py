@@ -109,3 +109,22 @@ def test_release_refuses_a_folder_that_is_not_empty(tmp_path, capsys):
     assert cli.main(["release", "--out", str(tmp_path)]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "not empty" in err
+
+
+def test_the_fmus_and_ssp_files_carry_the_package_version(tmp_path):
+    """One version: the package's, the library's, every FMU's and the SSP files'."""
+    import zipfile
+    import xml.etree.ElementTree as ET
+    from mountfmi.cosim import quarter_car
+    from mountfmi.cosim.ssp import write_ssp
+    fmus = sorted(data.fmu_dir().rglob("*.fmu"))
+    assert len(fmus) == data.fmu_set()["fmi2"] + data.fmu_set()["fmi3"] > 0
+    for path in fmus:
+        with zipfile.ZipFile(path) as z:
+            md = ET.fromstring(z.read("modelDescription.xml"))
+        assert md.get("version") == mountfmi.__version__ == _modelica_version(), path
+        assert md.get("generationTool", "").startswith(f"MountFMI {mountfmi.__version__} "), path
+    ssp = write_ssp(quarter_car("series", "monolithic"), tmp_path / "q.ssp")
+    with zipfile.ZipFile(ssp) as z:
+        ssd = ET.fromstring(z.read("SystemStructure.ssd"))
+    assert ssd.get("generationTool") == f"MountFMI {mountfmi.__version__}"
