@@ -902,9 +902,9 @@ def _default_out() -> Path:
 
 
 def register_cli(subparsers) -> None:
+    from .cli import VERBS
     p = subparsers.add_parser(
-        "bench", help="measure the project's performance (curve, master, FMU, sweep, "
-                      "exporter) and write JSON",
+        "bench", help=VERBS["bench"].help,
         description="Measure, in one run: a 200-point stitched transmissibility curve "
                     "against the naive fmpy stepped sine, the co-simulation master's "
                     "overhead, the FMU's doStep cost and the exact floors, sweep "

@@ -25,7 +25,8 @@ def _failed():
 
 
 def register_cli(sub):
-    p = sub.add_parser("build", help="regenerate the FMUs (FMI 2 and 3) and the catalogue from the Modelica library",
+    from .cli import VERBS
+    p = sub.add_parser("build", help=VERBS["build"].help,
                        description="Regenerate the FMUs in fmus/ (FMI 2) and fmus/fmi3/ (FMI 3) from "
                                    "modelica/MountFMI (pymoca -> index reduction -> CasADi C -> zig cc for "
                                    "every platform -> .fmu), and fmus/manifest.json, the catalogue of mounts "

@@ -24,12 +24,15 @@ parent exists or can be created, no part of the path is a file, the folder is wr
 from __future__ import annotations
 
 import argparse
+import importlib
 import os
 import sys
 import tempfile
+from dataclasses import dataclass
 from pathlib import Path
+from typing import Iterable, Optional
 
-__all__ = ["main", "UsageError", "ComputationError", "exit_code", "check_out_dir",
+__all__ = ["main", "build_parser", "VERBS", "Verb", "UsageError", "ComputationError", "exit_code", "check_out_dir",
            "check_out_file", "DEBUG_ENV"]
 
 #: Set to 1 to get the traceback of an unexpected error (a bug) besides its one line.
@@ -49,28 +52,66 @@ class _Parser(argparse.ArgumentParser):
         raise UsageError(f"{self.prog}: {message}")
 
 
-def build_parser() -> argparse.ArgumentParser:
+@dataclass(frozen=True)
+class Verb:
+    """A verb of the command line: the module whose `register_cli(sub)` adds its full
+    subparser, and the one line `python -m mountfmi --help` lists it by."""
+    module: str
+    help: str
+
+    def register(self, sub) -> None:
+        importlib.import_module(self.module).register_cli(sub)
+
+
+#: Every verb, in the order `--help` lists them.  The one place a verb's one-line help
+#: lives (its module's `register_cli` reads it here): `main` lists the verbs not chosen by
+#: it alone, so that `--help` imports no verb module and `<verb>` imports only its own.
+VERBS = {
+    "build": Verb("mountfmi.build", "regenerate the FMUs (FMI 2 and 3) and the catalogue "
+                                    "from the Modelica library"),
+    "run": Verb("mountfmi.experiment.cli", "run one transmissibility experiment and write "
+                                           "a CSV"),
+    "sweep": Verb("mountfmi.sweep", "parameter studies through the FMUs (the article's "
+                                    "figures by default)"),
+    "bench": Verb("mountfmi.bench", "measure the project's performance (curve, master, "
+                                    "FMU, sweep, exporter) and write JSON"),
+    "references": Verb("mountfmi.regression", "regenerate the regression references"),
+    "rig": Verb("mountfmi.rig", "virtual impact-hammer test of the article's rig "
+                                "(Figures 6-8)"),
+    "fit": Verb("mountfmi.fit", "fit mount parameters to a measured transmissibility "
+                                "(CSV or UFF 58)"),
+    "design": Verb("mountfmi.design", "ride-comfort design study: type II against the "
+                                      "parallel mount"),
+    "export-crosscheck": Verb("mountfmi.crosscheck", "write the FMUs with references in "
+                                                     "the FMI cross-check layout"),
+    "regress": Verb("mountfmi.regress", "check FMUs (imported or rebuilt) against the "
+                                        "cross-check references; JUnit report for any CI"),
+}
+
+
+def build_parser(verbs: Optional[Iterable[str]] = None) -> argparse.ArgumentParser:
+    """The parser with every verb's full subparser (each module imported: what the CLI
+    reference and the tests read), or with only those of `verbs` and the others listed by
+    their help line (`main`: importing every verb's module and its dependencies takes
+    seconds)."""
+    full = VERBS if verbs is None else set(verbs)
     parser = _Parser(prog="python -m mountfmi",
                      description="Modelica/FMI co-simulation of series and parallel suspension mounts")
     sub = parser.add_subparsers(dest="verb", required=True, parser_class=_Parser)
-    for register in _verbs():
-        register(sub)
+    for name, verb in VERBS.items():
+        if name in full:
+            verb.register(sub)
+        else:
+            sub.add_parser(name, help=verb.help, add_help=False)
     return parser
 
 
-def _verbs():
-    """Verbs living in their own modules register themselves here (run, sweep, bench...)."""
-    found = []
-    import importlib
-    for mod in ("build", "experiment", "sweep", "bench", "regression", "rig", "fit", "design",
-                "crosscheck", "regress"):
-        try:
-            m = importlib.import_module(f"mountfmi.{mod}")
-        except ImportError:
-            continue
-        if hasattr(m, "register_cli"):
-            found.append(m.register_cli)
-    return found
+def _parse(argv) -> argparse.Namespace:
+    """argv parsed by a parser holding the chosen verb alone: a first pass with every
+    verb listed (no module imported) finds which one it is, or answers `--help`, a
+    missing or an unknown verb."""
+    chosen, _ = build_parser(verbs=()).parse_known_args(argv)
+    return build_parser(verbs=[chosen.verb]).parse_args(argv)
 
 
 # ----------------------------------------------------------------- output paths
@@ -184,8 +225,7 @@ def _is_computation(exc: BaseException) -> bool:
 def main(argv=None) -> int:
     verb = "python -m mountfmi"
     try:
-        parser = build_parser()
-        args = parser.parse_args(argv)
+        args = _parse(sys.argv[1:] if argv is None else list(argv))
         verb = args.verb
         return int(args.func(args) or 0)
     except KeyboardInterrupt:

@@ -51,7 +51,6 @@ from types import MappingProxyType
 from typing import Callable, Mapping, Optional, Sequence
 
 import numpy as np
-from scipy import integrate, signal
 
 from . import twomass
 
@@ -97,6 +96,7 @@ def wk(freq_hz, params: Mapping[str, float] = WK_PARAMETERS):
 
 def _wk_state_space(params: Mapping[str, float] = WK_PARAMETERS):
     """Cascade of the four sections as one well-conditioned state space (8 states)."""
+    from scipy import signal   # lazily, as every scipy import here: `design --help` needs none
     A = np.zeros((0, 0))
     B = np.zeros((0, 1))
     C = np.zeros((1, 0))
@@ -129,6 +129,7 @@ def weight_signal(accel, dt: float, params: Mapping[str, float] = WK_PARAMETERS)
         raise ValueError("accel must be 1-D with at least 2 samples")
     if not (dt > 0 and math.isfinite(dt)):
         raise ValueError("dt must be positive")
+    from scipy import signal
     A, B, C, D = _wk_state_space(params)
     Ad, Bd, Cd, Dd, _ = signal.cont2discrete((A, B, C, D), dt, method="foh")
     # foh form: x[k+1] = Ad x[k] + Bd u[k], y[k] = Cd x[k] + Dd u[k]
@@ -180,6 +181,7 @@ def road_band_hz(road) -> tuple:
 
 def rms_integral(power, freq_hz) -> float:
     """sqrt(integral power(f) df) on a log-spaced grid: Simpson's rule in ln f."""
+    from scipy import integrate
     f = np.asarray(freq_hz, float)
     return float(math.sqrt(integrate.simpson(np.asarray(power, float) * f, x=np.log(f))))
 

@@ -142,8 +142,9 @@ def validate(root) -> list[str]:
 
 
 def register_cli(sub):
+    from .cli import VERBS
     p = sub.add_parser("export-crosscheck",
-                       help="write the FMUs with references in the FMI cross-check layout",
+                       help=VERBS["export-crosscheck"].help,
                        description="Write DIR/fmus/2.0/<cs|me>/linux64/MountFMI/<version>/<Model>/ "
                                    "(FMU, _ref.csv, _in.csv, _ref.opt, ReadMe.md) from fmus/ and "
                                    "tests/regression/references/, then validate it with fmpy's "

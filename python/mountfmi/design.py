@@ -559,8 +559,9 @@ _EPILOG = """examples:
 
 
 def register_cli(subparsers) -> None:
+    from .cli import VERBS
     p = subparsers.add_parser(
-        "design", help="ride-comfort design study: type II against the parallel mount",
+        "design", help=VERBS["design"].help,
         description="Grid over C (parallel, series) and C x Kd (type II) on the two-mass "
                     "quarter car on an ISO 8608 road: weighted RMS acceleration (ISO 2631-1 "
                     "Wk), static sag, RMS travel and tyre load, Pareto fronts; writes "

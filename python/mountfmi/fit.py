@@ -65,7 +65,6 @@ from pathlib import Path
 from typing import Mapping, Optional, Sequence
 
 import numpy as np
-from scipy import optimize, stats
 
 from . import mounts
 from . import parameters
@@ -367,6 +366,7 @@ def fit(measured: FRF, model: str = "typeII", fit: Optional[Sequence[str]] = Non
         n_descents: int = 3, covariance: str = "auto",
         hac_lag: Optional[int] = None, smooth_bins: int = 9) -> FitResult:
     """Least-squares fit of `fit` parameters of `model` to the measured FRF (see module doc)."""
+    from scipy import optimize, stats   # lazily: 1 s of import `fit --help` does not need
     t0 = time.perf_counter()
     if model not in models():
         raise ValueError(f"unknown model {model!r}; expected one of {', '.join(models())}")
@@ -605,10 +605,11 @@ def _assignments(text_items, what) -> dict:
 
 def register_cli(sub) -> None:
     """`python -m mountfmi fit` (called by mountfmi.cli)."""
+    from .cli import VERBS
     if "fit" in getattr(sub, "choices", {}):
         return
     p = sub.add_parser(
-        "fit", help="fit mount parameters to a measured transmissibility (CSV or UFF 58)",
+        "fit", help=VERBS["fit"].help,
         description="Least-squares fit (log-magnitude + phase residuals, coherence weights) "
                     "of a mount model to a measured transmissibility, with 95 % confidence "
                     "intervals. Models: the catalogue's mounts "

@@ -218,8 +218,8 @@ def _writable(target: Path, what: str, folder: bool) -> None:
 
 
 def register_cli(sub):
-    p = sub.add_parser("regress", help="check FMUs (imported or rebuilt) against the "
-                                       "cross-check references; JUnit report for any CI",
+    from .cli import VERBS
+    p = sub.add_parser("regress", help=VERBS["regress"].help,
                        description="Simulate every .fmu under FMU_DIR (subfolders included) "
                                    "with fmpy on the inputs and options of its reference "
                                    "(<model identifier>_ref.csv, _ref.opt, _in.csv in "

@@ -236,8 +236,9 @@ def plot(model: str, ref, res, found: list[Deviation], path: Path) -> Path:
 
 
 def register_cli(sub):
+    from .cli import VERBS
     from . import mounts
-    p = sub.add_parser("references", help="regenerate the regression references",
+    p = sub.add_parser("references", help=VERBS["references"].help,
                        description="Simulate every FMU in fmus/ and write tests/regression/"
                                    "references/<Model>_ref.csv, _in.csv, _ref.opt. Refuses to "
                                    "overwrite existing references unless --overwrite is given. "

@@ -75,7 +75,6 @@ from types import MappingProxyType
 from typing import Mapping, Optional, Sequence
 
 import numpy as np
-from scipy import optimize, signal
 
 from . import estimate as est
 from . import excitation as ex
@@ -263,6 +262,7 @@ def fit_prony(eta: float = ETA_TARGET, band: tuple = BAND, n_branches: int = 3,
         return np.concatenate([np.log(k.imag / k.real / eta), [np.log(kn(x, [f_ref])[0].real)]])
 
     taus = 1.0 / (2 * np.pi * np.geomspace(band[0], band[1], n_branches))
+    from scipy import optimize   # lazily, as every scipy import here: `rig --help` needs none
     x0 = [math.log(0.4)] + sum([[math.log(0.5), math.log(t)] for t in taus], [])
     sol = optimize.least_squares(res, x0, xtol=1e-14, ftol=1e-14, gtol=1e-14, max_nfev=20000)
     x = sol.x
@@ -536,6 +536,7 @@ def virtual_test(config: str, params: Optional[Mapping] = None,
                  test: HammerTest = HammerTest(), fmu_dir=None,
                  keep_records: bool = True) -> RigTestResult:
     """Simulate test.hits hammer hits on the rig FMU, add sensor noise, estimate H1."""
+    from scipy import signal
     from . import fmu as fmu_mod
     _check_config(config)
     p = validate_params(params)
@@ -652,8 +653,9 @@ def _parse_set(items) -> dict:
 
 def register_cli(sub) -> None:
     """`python -m mountfmi rig` (called by mountfmi.cli)."""
+    from .cli import VERBS
     p = sub.add_parser(
-        "rig", help="virtual impact-hammer test of the article's rig (Figures 6-8)",
+        "rig", help=VERBS["rig"].help,
         description="Simulate hammer hits on the rig FMUs (RigParallel, RigSeries), add "
                     "accelerometer noise, estimate H1 transmissibility and coherence with an "
                     "exponential window, and write CSV, UFF 58 and a Figure-8-style PNG. "

@@ -1348,8 +1348,9 @@ Bad input exits with code 2 and one line on stderr before anything is written.
 
 
 def register_cli(subparsers) -> None:
+    from .cli import VERBS
     p = subparsers.add_parser(
-        "sweep", help="parameter studies through the FMUs (the article's figures by default)",
+        "sweep", help=VERBS["sweep"].help,
         description="Transmissibility of the mounts over parameter grids, computed through\n"
                     "the FMUs and checked against the closed form: a tidy table, the\n"
                     "article's figures, a summary; parallel, distributed and resumable.",

@@ -17,8 +17,9 @@ from .run import transmissibility
 
 def register_cli(subparsers) -> None:
     """The `run` verb: one experiment, CSV out (called by mountfmi.cli)."""
+    from ..cli import VERBS
     p = subparsers.add_parser(
-        "run", help="run one transmissibility experiment and write a CSV",
+        "run", help=VERBS["run"].help,
         description="Run one experiment (assembly + base signal + estimator) and write "
                     "the transmissibility as CSV, with the exact closed form the exporter "
                     "derived from the mount's equations (empty columns for a mount that is "
