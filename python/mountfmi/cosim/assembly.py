@@ -30,7 +30,6 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Mapping, Sequence
 
-import networkx as nx
 import numpy as np
 
 from .. import mounts
@@ -342,8 +341,10 @@ class Assembly:
         return Assembly(comps, self.connections, self.external_inputs, self.aliases)
 
     # --- structure
-    def dependency_graph(self) -> nx.DiGraph:
-        """Variable-level graph: connections src -> dst, feedthrough comp.u -> comp.y."""
+    def dependency_graph(self):
+        """Variable-level graph (a networkx.DiGraph): connections src -> dst, feedthrough
+        comp.u -> comp.y."""
+        import networkx as nx   # lazily, as in every function here: 0.1-0.3 s of import
         g = nx.DiGraph()
         for c in self.components:
             info = self.info(c.name)
@@ -360,6 +361,7 @@ class Assembly:
 
     def algebraic_loops(self) -> list[list[str]]:
         """Cycles of direct feedthrough through connections (each a list of variables)."""
+        import networkx as nx
         g = self.dependency_graph()
         loops = []
         for scc in nx.strongly_connected_components(g):
@@ -394,6 +396,7 @@ class Assembly:
         acyclic; remaining ties keep the order of `components`.  Raises AssemblyError on
         an algebraic loop.
         """
+        import networkx as nx
         self.check_algebraic_loops()
         used = {c.src for c in self.connections}
         index = {c.name: i for i, c in enumerate(self.components)}

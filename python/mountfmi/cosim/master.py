@@ -89,7 +89,6 @@ import time as _time
 from dataclasses import dataclass
 from typing import Mapping, Sequence
 
-import networkx as nx
 import numpy as np
 from fmpy import fmi2
 
@@ -675,6 +674,7 @@ class Master:
     def _build_fixup(self, conn_src, pos):
         """Set late inputs after all steps; re-read outputs they feed through to and
         re-set the inputs fed by those outputs, in dependency order."""
+        import networkx as nx   # lazily: 0.1-0.3 s of import that only stitching needs
         a = self.assembly
         late = {d for u in self._units if u.late for d, _ in self._late_entries(u)}
         affected_in = set(late)
