@@ -215,6 +215,36 @@ def test_figures_are_drawn_from_the_table(article_run):
     assert [ln.params["Kd"] for ln in figs["fig5b_typeII"].data("fmu")] == [1600, 8000, 16000]
 
 
+def test_figures_drawn_side_by_side_are_those_drawn_one_by_one(tmp_path, monkeypatch):
+    """With two jobs the figures are drawn in processes forked from the sweep's (where
+    that is safe): the same PNG bytes and line data as one after the other here."""
+    import contextlib
+    tasks = sweep.SweepSpec(mounts=["parallel", "series"], varied={"C": [400.0, 1000.0, 2000.0]},
+                            freq=FAST, method="linearize").tasks()
+    pools, real = [], sweep._figure_pool
+
+    @contextlib.contextmanager
+    def spy(plan, figures):
+        with real(plan, figures) as pool:
+            pools.append(pool)
+            yield pool
+
+    monkeypatch.setattr(sweep, "_figure_pool", spy)
+    forks = sweep._mp_context().get_start_method() == "fork"
+    one = sweep.run_sweep(tasks, tmp_path / "one", jobs=1, progress=False)
+    two = sweep.run_sweep(tasks, tmp_path / "two", jobs=2, progress=False)
+    assert pools[0] is None and (pools[1] is not None) == forks
+    assert set(one.figures) == set(two.figures) == {"fig2a_parallel", "fig2b_series",
+                                                    "fig3_parallel_vs_series"}
+    for name, fig in one.figures.items():
+        assert (tmp_path / "one" / f"{name}.png").read_bytes() == \
+            (tmp_path / "two" / f"{name}.png").read_bytes()
+        other = two.figures[name]
+        assert [ln.label for ln in fig.lines] == [ln.label for ln in other.lines]
+        for a, b in zip(fig.lines, other.lines):
+            np.testing.assert_array_equal(a.y, b.y)
+
+
 # ------------------------------------------------------------------ grids and the CLI
 
 def test_parse_values():

@@ -40,7 +40,8 @@ __all__ = ["columns", "param_columns", "unit_text", "Curve", "Line", "Figure",
            "format_value", "write_table", "read_table", "table_bytes", "parquet_engine",
            "curves_from_rows", "curve_summary", "article_checks", "summarize",
            "summary_markdown", "write_summary", "magnitude_at", "plot_curves", "article_figures",
-           "mount_figures", "write_figures", "ARTICLE_FIGURES", "atomic_write_bytes"]
+           "mount_figures", "write_figures", "figure_plan", "draw_figures", "import_ahead",
+           "ARTICLE_FIGURES", "atomic_write_bytes"]
 
 #: The columns after the parameters: one row per mount, parameter set and frequency.
 _DATA_COLUMNS = ("frequency_hz", "magnitude", "phase_deg", "closed_form_magnitude",
@@ -609,6 +610,15 @@ def _messages_of(curve: Curve, messages) -> tuple:
     return [], []
 
 
+def import_ahead(figures: bool = True) -> None:
+    """Import now what `summarize` (scipy.optimize, for the exact features) and, with
+    `figures`, `write_figures` (matplotlib) will: 0.5-1 s of import that a sweep's
+    parent spends while its workers compute rather than after them."""
+    import scipy.optimize  # noqa: F401
+    if figures:
+        import matplotlib.figure  # noqa: F401
+
+
 def summarize(curves: Sequence[Curve], fmu_dir=None, messages=None) -> dict:
     """{"curves": [curve_summary...], "checks": article_checks(...)} as JSON-ready data
     (the closed forms from the catalogue of `fmu_dir`, default fmus/); "no_closed_form":
@@ -849,22 +859,22 @@ def _pick(curves, mount, params):
     return None
 
 
-def article_figures(curves: Sequence[Curve], out_dir) -> dict:
-    """The article's Figures 2a, 2b, 3, 5a, 5b, each drawn when all its curves were swept."""
+def _article_plan(curves: Sequence[Curve], out_dir) -> dict:
+    """name -> the `plot_curves` arguments of each article figure whose curves were all
+    swept."""
     out = {}
     for name, (title, want, labels) in ARTICLE_FIGURES.items():
         picked = [_pick(curves, m, p) for m, p in want]
         if not all(picked):
             continue
         fixed = "M = 250 kg, K = 16000 N/m" + (", C = 1000 N·s/m" if name.startswith("fig5") else "")
-        sub = fixed
-        out[name] = plot_curves(picked, Path(out_dir) / f"{name}.png" if out_dir else None,
-                                title, labels, sub)
+        out[name] = (picked, Path(out_dir) / f"{name}.png" if out_dir else None, title,
+                     labels, fixed)
     return out
 
 
-def mount_figures(curves: Sequence[Curve], out_dir, mounts: Optional[Iterable[str]] = None) -> dict:
-    """One figure per mount with all of its curves."""
+def _mount_plan(curves: Sequence[Curve], out_dir, mounts: Optional[Iterable[str]] = None) -> dict:
+    """name -> the `plot_curves` arguments of one figure per mount with all its curves."""
     out = {}
     order = []
     for c in curves:
@@ -880,26 +890,51 @@ def mount_figures(curves: Sequence[Curve], out_dir, mounts: Optional[Iterable[st
         title = f"Transmissibility of the {m} mount" + (f" (article {eq})" if eq else "")
         sub = param_text(sel[0].params, fixed)
         name = f"transmissibility_{m}"
-        out[name] = plot_curves(sel, Path(out_dir) / f"{name}.png" if out_dir else None,
-                                title, None, sub)
+        out[name] = (sel, Path(out_dir) / f"{name}.png" if out_dir else None, title, None, sub)
     return out
 
 
-def write_figures(curves: Sequence[Curve], out_dir) -> dict:
-    """The article's figures where their curves are present; a per-mount figure for every
-    mount whose curves are not exactly one article figure's set."""
-    figs = article_figures(curves, out_dir)
+def figure_plan(curves: Sequence[Curve], out_dir) -> dict:
+    """name -> the `plot_curves` arguments of every figure `write_figures` draws: the
+    article's figures where their curves are present; a per-mount figure for every mount
+    whose curves are not exactly one article figure's set."""
+    plan = _article_plan(curves, out_dir)
     covered = set()
-    for name, fig in figs.items():
-        ms = {ln.mount for ln in fig.lines if ln.kind == "fmu"}
+    for picked, *_ in plan.values():
+        ms = {c.mount for c in picked}
         if len(ms) == 1:
             covered |= {id(c) for c in curves if c.mount in ms
-                        and any(c.matches(c.mount, **ln.params) and ln.kind == "fmu"
-                                for ln in fig.lines)}
+                        and any(c.matches(c.mount, **p.params) for p in picked)}
     rest = []
     for m in dict.fromkeys(c.mount for c in curves):
         sel = [c for c in curves if c.mount == m]
         if not all(id(c) in covered for c in sel):
             rest.append(m)
-    figs.update(mount_figures(curves, out_dir, rest))
-    return figs
+    plan.update(_mount_plan(curves, out_dir, rest))
+    return plan
+
+
+def draw_figures(plan: Mapping, executor=None) -> dict:
+    """The figures of a `figure_plan`, drawn and (with a path) written as PNG: name ->
+    Figure.  `executor`: a concurrent.futures executor to draw them on side by side (a
+    figure takes 0.2 s, most of it matplotlib laying out the log axes' ticks); None
+    draws them here one after the other."""
+    if executor is None:
+        return {name: plot_curves(*args) for name, args in plan.items()}
+    futures = {name: executor.submit(plot_curves, *args) for name, args in plan.items()}
+    return {name: f.result() for name, f in futures.items()}
+
+
+def article_figures(curves: Sequence[Curve], out_dir) -> dict:
+    """The article's Figures 2a, 2b, 3, 5a, 5b, each drawn when all its curves were swept."""
+    return draw_figures(_article_plan(curves, out_dir))
+
+
+def mount_figures(curves: Sequence[Curve], out_dir, mounts: Optional[Iterable[str]] = None) -> dict:
+    """One figure per mount with all of its curves."""
+    return draw_figures(_mount_plan(curves, out_dir, mounts))
+
+
+def write_figures(curves: Sequence[Curve], out_dir) -> dict:
+    """The figures of `figure_plan`, drawn and (with `out_dir`) written as PNG."""
+    return draw_figures(figure_plan(curves, out_dir))

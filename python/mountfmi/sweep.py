@@ -456,6 +456,21 @@ def _mp_context():
     return multiprocessing.get_context(method)
 
 
+@contextlib.contextmanager
+def _figure_pool(plan: _Plan, figures: int):
+    """Processes to draw `figures` figures on side by side: forked from this one, which
+    holds the curves and has matplotlib imported (report.import_ahead), so each starts in
+    milliseconds; None (draw here) with one job or figure, or where there is no fork."""
+    n = min(plan.jobs, figures) if plan.executor == "local" else 1
+    ctx = _mp_context() if n > 1 else None
+    if ctx is None or ctx.get_start_method() != "fork":
+        yield None
+        return
+    from concurrent.futures import ProcessPoolExecutor
+    with ProcessPoolExecutor(max_workers=n, mp_context=ctx) as pool:
+        yield pool
+
+
 def _pool_init(parent_pid: int) -> None:
     """Process-pool worker start: a watchdog that ends the worker when the parent dies
     (a killed parent leaves the pool's queues open, so workers would wait forever), then
@@ -915,12 +930,14 @@ def _write_journal(out_dir: Path, entry: dict) -> None:
     report.atomic_write_bytes(_journal_path(out_dir, entry["key"]), data)
 
 
-def _iter_results(plan: _Plan, todo: Sequence[Task]):
-    """Yield (task, entry or exception) as tasks complete."""
+def _iter_results(plan: _Plan, todo: Sequence[Task], meanwhile=None):
+    """Yield (task, entry or exception) as tasks complete.  `meanwhile()`, when given,
+    runs once the tasks are with the workers (a pool or a cluster), before the first
+    result: what this process can do while it would only wait."""
     if not todo:
         return
     if plan.executor == "dask":
-        yield from _iter_dask(plan, todo)
+        yield from _iter_dask(plan, todo, meanwhile)
         return
     fdir = str(plan.fmu_dir.resolve())
     if plan.jobs == 1 or len(todo) == 1:
@@ -938,6 +955,8 @@ def _iter_results(plan: _Plan, todo: Sequence[Task]):
                              initializer=_pool_init, initargs=(os.getpid(),)) as pool:
         futs = {pool.submit(run_task, t.to_dict(), fdir): t for t in todo}
         try:
+            if meanwhile is not None:
+                meanwhile()
             for fut in as_completed(futs):
                 exc = fut.exception()
                 yield futs[fut], (exc if exc is not None else fut.result())
@@ -947,7 +966,7 @@ def _iter_results(plan: _Plan, todo: Sequence[Task]):
             raise
 
 
-def _iter_dask(plan: _Plan, todo: Sequence[Task]):
+def _iter_dask(plan: _Plan, todo: Sequence[Task], meanwhile=None):
     """Yield (task, entry or exception) as the Dask tasks complete; SweepClusterError
     when the cluster goes away (the scheduler connection lost, or no worker left for
     NO_WORKER_TIMEOUT_ENV seconds), rather than waiting forever or distributed's
@@ -965,6 +984,8 @@ def _iter_dask(plan: _Plan, todo: Sequence[Task]):
         futs[f] = t
     pending, watch = set(futs), _ClusterWatch(client)
     try:
+        if meanwhile is not None:
+            meanwhile()
         while pending:
             try:
                 done, pending = distributed.wait(list(pending), timeout=1.0,
@@ -1235,7 +1256,8 @@ def _execute_locked(plan: _Plan, t0: float) -> SweepResult:
     bar = _Bar(total=len(plan.tasks), initial=n_resumed, unit="curve", file=sys.stderr,
                desc=f"sweep {plan.tasks[0].method}", disable=disable, leave=False)
     n_new = 0
-    results = _iter_results(plan, todo)
+    # the summary's and the figures' imports while the workers compute, not after them
+    results = _iter_results(plan, todo, lambda: report.import_ahead(plan.plots))
     try:
         for t, res in results:
             if isinstance(res, BaseException):
@@ -1287,7 +1309,9 @@ def _execute_locked(plan: _Plan, t0: float) -> SweepResult:
     if plan.plots:
         _hold("figures")
     with _writing(f"the figures in {out}"):
-        figures = report.write_figures(curves, out) if plan.plots else {}
+        shown = report.figure_plan(curves, out) if plan.plots else {}
+        with _figure_pool(plan, len(shown)) as pool:
+            figures = report.draw_figures(shown, pool)
     wall = time.perf_counter() - t0
     res = SweepResult(out, list(plan.tasks), table, rows, summary, figures, n_new, n_resumed,
                       wall, plan.jobs, plan.executor)
