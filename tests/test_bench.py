@@ -65,6 +65,45 @@ def test_naive_point_is_the_toolchain_baseline():
     assert 2.5 < lag < 4.5
 
 
+def test_quick_judges_only_what_its_subset_measures():
+    """A 10-point curve, four short sweep curves, two models: the speed-ups of the goals
+    about the 200-point curve and the article's study are n/a, not a miss; the accuracy
+    the quick curve does measure is still judged."""
+    sections = {}
+    for (sec, metric), value in {("curve", "speedup"): 34.7,
+                                 ("curve", "stitched_multisine_speedup"): 19.6,
+                                 ("curve", "fast_max_magnitude_error"): 1e-4,
+                                 ("sweep", "speedup_2_workers"): 1.2,
+                                 ("sweep", "dask_speedup"): 1.1,
+                                 ("exporter", "build_s"): 3.0,
+                                 ("startup", "help_s"): 0.05}.items():
+        sections.setdefault(sec, {"median": {}})["median"][metric] = value
+    quick = {(g["section"], g["metric"]): g for g in bench._evaluate(sections, quick=True)}
+    full = {(g["section"], g["metric"]): g for g in bench._evaluate(sections, quick=False)}
+    for key in [("curve", "speedup"), ("curve", "stitched_multisine_speedup"),
+                ("sweep", "speedup_2_workers"), ("sweep", "dask_speedup")]:
+        assert quick[key]["status"] == "n/a" and "quick" in quick[key]["note"], key
+        assert full[key]["status"] == "miss", key
+    assert quick[("curve", "fast_max_magnitude_error")]["status"] == "pass"
+    assert quick[("startup", "help_s")]["status"] == "pass"
+    assert "10-point" in quick[("curve", "speedup")]["note"]
+
+
+def test_startup_times_every_verb_and_the_curve_sections_command(tmp_path):
+    from mountfmi.experiment import parse_freq
+    cmds = bench._startup_commands(REPO / "fmus", tmp_path, sweep=True)
+    assert {f"{v}_help" for v in cli.VERBS} <= set(cmds)
+    assert cmds["python_pass"][0] == [sys.executable, "-c", "pass"]
+    argv = cmds["run_stitched_multisine"][0]
+    opt = dict(zip(argv[4::2], argv[5::2]))
+    assert (opt["--assembly"], opt["--method"], opt["--mount"]) == (
+        "stitched", "multisine", bench.MOUNT)
+    np.testing.assert_array_equal(parse_freq(opt["--freq"]),
+                                  np.geomspace(bench.F_MIN, bench.F_MAX, bench.POINTS))
+    assert cmds["sweep"][0][3:] == ["sweep", "--fmu-dir", str(REPO / "fmus"), "--out"]
+    assert "sweep" not in bench._startup_commands(REPO / "fmus", tmp_path, sweep=False)
+
+
 @pytest.mark.slow
 def test_bench_quick_writes_all_sections(tmp_path):
     out = tmp_path / "bench.json"
@@ -121,5 +160,11 @@ def test_bench_quick_writes_all_sections(tmp_path):
     assert goals[("curve", "fast_max_magnitude_error")]["status"] == "pass"
     assert goals[("curve", "stitched_multisine_max_magnitude_error")]["status"] == "pass"
     assert goals[("exporter", "build_s")]["status"] == "n/a"     # quick: model subset
+    for key in bench.QUICK_NOT_JUDGED:                             # nor what it cannot judge
+        assert goals[key]["status"] == "n/a" and goals[key]["note"].startswith("quick"), key
+    start = data["sections"]["startup"]["median"]
+    assert {"python_pass_s", "help_s", "verb_help_max_s", "run_linearize_1_point_s",
+            "run_stitched_multisine_s"} <= set(start) and "sweep_s" not in start
+    assert start["help_s"] > start["python_pass_s"] > 0
     # the table went to stdout, with the goals and the extrapolation note
     assert "== goals" in r.stdout and "extrapolated per point" in r.stdout

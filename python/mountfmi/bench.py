@@ -1,6 +1,6 @@
 """`python -m mountfmi bench`: the project's performance in one run, side by side.
 
-Five sections, each repeated `repeat` times (medians reported, every run kept in the
+Six sections, each repeated `repeat` times (medians reported, every run kept in the
 JSON), each with its goals and pass/miss:
 
 1. ``curve``    -- one 0.1-100 Hz transmissibility curve (200 log-spaced points) of the
@@ -47,6 +47,16 @@ JSON), each with its goals and pass/miss:
    platform's (``build_all_platforms_s``, what `build` does); ``--quick`` builds two
    models, no goal then.
 
+6. ``startup`` -- the command line as a user meets it: `python -m mountfmi --help`, every
+   `<verb> --help`, a one-point `run --method linearize`, the curve section's 200-point
+   stitched multisine as a `run`, and the default `sweep` (12 curves with figures), each
+   a fresh subprocess (start-up included), beside `python -c pass`; one untimed round
+   first, then medians over max(repeat, 3) rounds.  The subprocesses keep Python's
+   bytecode cache on (PYTHONDONTWRITEBYTECODE removed), as a default interpreter and an
+   installed wheel have: compiling the sources again in every process is not start-up
+   the project can mend.  Goals: --help and every <verb> --help <= 0.3 s, the run <=
+   0.8 s, the curve <= 1.0 s, the sweep <= 5 s.  ``--quick`` does not time the sweep.
+
 ``--quick`` shrinks every section (fewer points, steps, tasks; default repeat 1) so the
 command finishes in well under a minute; its numbers are not comparable with a full run.
 Timing numbers depend on the machine's load: the JSON records the load average before
@@ -73,7 +83,7 @@ import numpy as np
 __all__ = ["SECTIONS", "GOALS", "run_bench", "naive_point", "naive_curve", "register_cli",
            "format_table", "main"]
 
-SECTIONS = ("curve", "master", "fmu", "sweep", "exporter")
+SECTIONS = ("curve", "master", "fmu", "sweep", "exporter", "startup")
 
 #: (section, metric, operator, target, what it means)
 GOALS = (
@@ -94,25 +104,47 @@ GOALS = (
     ("sweep", "speedup_2_workers", ">=", 1.8, "2 local workers vs. 1"),
     ("sweep", "dask_speedup", ">=", 1.8, "Dask 2 workers vs. 1 local (same goal)"),
     ("exporter", "build_s", "<", 30.0, "all FMUs from .mo (this machine's binaries), s"),
+    ("startup", "help_s", "<=", 0.3, "python -m mountfmi --help, s"),
+    ("startup", "verb_help_max_s", "<=", 0.3, "the slowest python -m mountfmi <verb> --help, s"),
+    ("startup", "run_linearize_1_point_s", "<=", 0.8, "run --method linearize, one point, s"),
+    ("startup", "run_stitched_multisine_s", "<=", 1.0,
+     "run: the curve section's 200-point stitched multisine, s"),
+    ("startup", "sweep_s", "<=", 5.0, "sweep: the default study (12 curves, figures), s"),
 )
+
+#: Goals a --quick run does not judge (n/a), and why: its subset does not measure what
+#: they are about.  Every other goal is judged on the quick numbers too.
+QUICK_NOT_JUDGED = {
+    ("curve", "speedup"): "quick: a {quick}-point curve, the goal is the {points}-point one's",
+    ("curve", "stitched_multisine_speedup"): "quick: a {quick}-point curve, the goal is the "
+                                             "{points}-point one's",
+    ("sweep", "speedup_2_workers"): "quick: 4 short curves, the pool's start-up is most of "
+                                    "it; the goal is the article's study",
+    ("sweep", "dask_speedup"): "quick: 4 short curves, the cluster's overhead is most of "
+                               "it; the goal is the article's study",
+    ("exporter", "build_s"): "quick: model subset",
+    ("startup", "sweep_s"): "quick: the sweep is not timed",
+}
 
 #: Stated tolerance of the stitched co-simulation (tests/test_experiment.py).
 STITCHED_TOL = {"magnitude": 5e-3, "phase_deg": 0.5}
 
 MOUNT = "series"
 F_MIN, F_MAX = 0.1, 100.0
+POINTS, QUICK_POINTS = 200, 10     # the curve's points (--quick: QUICK_POINTS)
 
 
 def _sizes(quick: bool) -> dict:
     if quick:
         from . import mounts
         m = mounts.get(MOUNT)   # the benchmarked mount's force element and quarter car
-        return {"points": 10, "naive_points": 5, "master_steps": 1000, "master_repeats": 1,
-                "fmu_steps": 2000, "sweep": "quick",
+        return {"points": QUICK_POINTS, "naive_points": 5, "master_steps": 1000,
+                "master_repeats": 1, "fmu_steps": 2000, "sweep": "quick", "startup_sweep": False,
                 "exporter_models": [m.force_element, m.quarter_car],
                 "context": False, "tuned": False}
-    return {"points": 200, "naive_points": 20, "master_steps": 5000, "master_repeats": 2,
-            "fmu_steps": 5000, "sweep": "article", "exporter_models": None,
+    return {"points": POINTS, "naive_points": 20, "master_steps": 5000, "master_repeats": 2,
+            "fmu_steps": 5000, "sweep": "article", "startup_sweep": True,
+            "exporter_models": None,
             "context": True, "tuned": True}
 
 
@@ -688,10 +720,78 @@ def bench_exporter(fmu_dir: Path, sizes: dict, repeat: int, log: Callable) -> di
             "quick: a subset of the models, the < 30 s goal is not evaluated"}
 
 
+# ----------------------------------------------------------------- 6. the start-up
+
+def _startup_commands(fmu_dir: Path, tmp: Path, sweep: bool) -> dict:
+    """name -> (argv of a fresh interpreter, the output folder a run needs empty or None).
+    The curve is the curve section's stitched multisine, flag for flag."""
+    from . import cli
+    exe = [sys.executable, "-m", "mountfmi"]
+    cmds = {"python_pass": ([sys.executable, "-c", "pass"], None),
+            "help": ([*exe, "--help"], None)}
+    for verb in cli.VERBS:
+        cmds[f"{verb}_help"] = ([*exe, verb, "--help"], None)
+    run = [*exe, "run", "--mount", MOUNT, "--fmu-dir", str(fmu_dir)]
+    one = math.sqrt(F_MIN * F_MAX)
+    cmds["run_linearize_1_point"] = ([*run, "--method", "linearize", "--freq", f"{one:g}",
+                                      "--out", str(tmp / "linearize.csv")], None)
+    cmds["run_stitched_multisine"] = ([*run, "--assembly", "stitched", "--method",
+                                       "multisine", "--freq",
+                                       f"{F_MIN:g}:{F_MAX:g}:{POINTS}:log",
+                                       "--out", str(tmp / "multisine.csv")], None)
+    if sweep:
+        cmds["sweep"] = ([*exe, "sweep", "--fmu-dir", str(fmu_dir), "--out"], tmp / "sweep")
+    return cmds
+
+
+def _startup_env() -> dict:
+    """The subprocesses' environment: this mountfmi first on the path, bytecode cache on."""
+    env = dict(os.environ)
+    env.pop("PYTHONDONTWRITEBYTECODE", None)
+    root = str(Path(__file__).resolve().parents[1])
+    env["PYTHONPATH"] = os.pathsep.join([root, *filter(None, [env.get("PYTHONPATH")])])
+    return env
+
+
+def bench_startup(fmu_dir: Path, sizes: dict, repeat: int, log: Callable) -> dict:
+    import shutil
+    import subprocess
+    rounds = max(repeat, 3)
+    env = _startup_env()
+    runs = []
+    with tempfile.TemporaryDirectory(prefix="mountfmi-bench-startup-") as tmp:
+        cmds = _startup_commands(fmu_dir, Path(tmp), sizes["startup_sweep"])
+        for k in range(rounds + 1):      # round 0 untimed: bytecode and file caches
+            log(f"startup {k}/{rounds}{' (untimed)' if k == 0 else ''}: "
+                f"{len(cmds)} commands")
+            row = {}
+            for name, (argv, fresh) in cmds.items():
+                if fresh is not None:
+                    shutil.rmtree(fresh, ignore_errors=True)
+                    argv = [*argv, str(fresh)]
+                t0 = time.perf_counter()
+                r = subprocess.run(argv, cwd=tmp, env=env, capture_output=True, text=True,
+                                   timeout=600)
+                row[f"{name}_s"] = time.perf_counter() - t0
+                if r.returncode != 0:
+                    last = (r.stderr.strip().splitlines() or ["(no stderr)"])[-1]
+                    raise RuntimeError(f"{name} exited {r.returncode}: {last}")
+            row["verb_help_max_s"], row["verb_help_slowest"] = max(
+                (v, key[:-len("_help_s")]) for key, v in row.items()
+                if key.endswith("_help_s"))
+            if k:
+                runs.append(row)
+    return {"commands": {n: " ".join(a[1:] if a[0] == sys.executable else a)
+                         + (" DIR" if fresh is not None else "")
+                         for n, (a, fresh) in cmds.items()},
+            "rounds": rounds, "bytecode_cache": "on (PYTHONDONTWRITEBYTECODE removed)",
+            "runs": runs}
+
+
 # -------------------------------------------------------------------- the whole run
 
 _RUNNERS = {"curve": bench_curve, "master": bench_master, "fmu": bench_fmu,
-            "sweep": bench_sweep, "exporter": bench_exporter}
+            "sweep": bench_sweep, "exporter": bench_exporter, "startup": bench_startup}
 
 
 def _medians(runs: list) -> dict:
@@ -718,8 +818,8 @@ def _evaluate(sections: dict, quick: bool) -> list:
         value = (s.get("median") or {}).get(metric)
         status = "n/a"
         note = None
-        if sec == "exporter" and quick:
-            note = "quick: model subset"
+        if quick and (sec, metric) in QUICK_NOT_JUDGED:
+            note = QUICK_NOT_JUDGED[sec, metric].format(quick=QUICK_POINTS, points=POINTS)
         elif value is not None:
             ok = {">=": value >= target, "<=": value <= target, "<": value < target}[op]
             status = "pass" if ok else "miss"
@@ -849,7 +949,7 @@ def format_table(report: dict) -> str:
             lines.append("")
             continue
         for key in ("fast", "naive", "naive_extrapolated", "configs", "study", "models",
-                    "note", "dask"):
+                    "note", "dask", "bytecode_cache"):
             if sec.get(key):
                 lines.append(f"   {key}: {_fmt(sec[key])}")
         med = sec.get("median", {})
