@@ -55,6 +55,9 @@ $TMPDIR/mountfmi-dask-fmus-<sha256 prefix>/ (kept for later sweeps with the same
 worker reuses that folder only if it is ours alone and every FMU in it has the SHA-256
 of the FMU sent -- see `cache.publish_tree` --, else it replaces it, or, when the folder
 is somebody else's, uses a private copy removed when the worker ends).
+The figures are drawn after the table, side by side on processes forked from the parent
+where the local pool runs more than one job and forking is safe, else one after the other
+(`_figure_pool`: the same PNGs either way).
 Every worker -- pool or Dask -- extracts the FMUs into its own
 $TMPDIR/mountfmi-fmus-*/, removed when the worker ends (see mountfmi.fmu).
 Workers import mountfmi by name; where they cannot, the package (pure Python) is sent
@@ -467,7 +470,8 @@ def _figure_pool(plan: _Plan, figures: int):
         yield None
         return
     from concurrent.futures import ProcessPoolExecutor
-    with ProcessPoolExecutor(max_workers=n, mp_context=ctx) as pool:
+    with ProcessPoolExecutor(max_workers=n, mp_context=ctx, initializer=_pool_init,
+                             initargs=(os.getpid(),)) as pool:
         yield pool
 
 
