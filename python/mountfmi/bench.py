@@ -1008,7 +1008,8 @@ def register_cli(subparsers) -> None:
         description="Measure, in one run: a 200-point stitched transmissibility curve "
                     "against the naive fmpy stepped sine, the co-simulation master's "
                     "overhead, the FMU's doStep cost and the exact floors, sweep "
-                    "throughput (1, 2 workers, local Dask) and the exporter. Prints "
+                    "throughput (1, 2 workers, local Dask), the exporter and the "
+                    "command line's start-up (each verb's --help, a run, a sweep). Prints "
                     "medians with the goals and writes JSON. Example: python -m mountfmi "
                     "bench --quick --out bench.json")
     p.add_argument("--repeat", type=int, default=None, metavar="N",

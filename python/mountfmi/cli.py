@@ -74,7 +74,7 @@ VERBS = {
     "sweep": Verb("mountfmi.sweep", "parameter studies through the FMUs (the article's "
                                     "figures by default)"),
     "bench": Verb("mountfmi.bench", "measure the project's performance (curve, master, "
-                                    "FMU, sweep, exporter) and write JSON"),
+                                    "FMU, sweep, exporter, start-up) and write JSON"),
     "references": Verb("mountfmi.regression", "regenerate the regression references"),
     "rig": Verb("mountfmi.rig", "virtual impact-hammer test of the article's rig "
                                 "(Figures 6-8)"),
