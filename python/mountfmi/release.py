@@ -259,8 +259,8 @@ def release(out: Path, log=print) -> list[Path]:
 
 
 def register_cli(sub):
-    p = sub.add_parser("release", help="write the release: wheel, sdist, FMU zip, Modelica "
-                                       "library zip, SHA256SUMS (byte-reproducible)",
+    from .cli import VERBS
+    p = sub.add_parser("release", help=VERBS["release"].help,
                        description="From a checkout, write everything a release publishes "
                                    "into a new or empty folder: the wheel and the sdist "
                                    "(the wheel built from the sdist), "

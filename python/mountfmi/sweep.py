@@ -55,6 +55,9 @@ $TMPDIR/mountfmi-dask-fmus-<sha256 prefix>/ (kept for later sweeps with the same
 worker reuses that folder only if it is ours alone and every FMU in it has the SHA-256
 of the FMU sent -- see `cache.publish_tree` --, else it replaces it, or, when the folder
 is somebody else's, uses a private copy removed when the worker ends).
+The figures are drawn after the table, side by side on processes forked from the parent
+where the local pool runs more than one job and forking is safe, else one after the other
+(`_figure_pool`: the same PNGs either way).
 Every worker -- pool or Dask -- extracts the FMUs into its own
 $TMPDIR/mountfmi-fmus-*/, removed when the worker ends (see mountfmi.fmu).
 Workers import mountfmi by name; where they cannot, the package (pure Python) is sent
@@ -455,6 +458,22 @@ def _mp_context():
         method = ("fork" if sys.platform.startswith("linux") and threading.active_count() == 1
                   else "spawn")
     return multiprocessing.get_context(method)
+
+
+@contextlib.contextmanager
+def _figure_pool(plan: _Plan, figures: int):
+    """Processes to draw `figures` figures on side by side: forked from this one, which
+    holds the curves and has matplotlib imported (report.import_ahead), so each starts in
+    milliseconds; None (draw here) with one job or figure, or where there is no fork."""
+    n = min(plan.jobs, figures) if plan.executor == "local" else 1
+    ctx = _mp_context() if n > 1 else None
+    if ctx is None or ctx.get_start_method() != "fork":
+        yield None
+        return
+    from concurrent.futures import ProcessPoolExecutor
+    with ProcessPoolExecutor(max_workers=n, mp_context=ctx, initializer=_pool_init,
+                             initargs=(os.getpid(),)) as pool:
+        yield pool
 
 
 def _pool_init(parent_pid: int) -> None:
@@ -916,12 +935,14 @@ def _write_journal(out_dir: Path, entry: dict) -> None:
     report.atomic_write_bytes(_journal_path(out_dir, entry["key"]), data)
 
 
-def _iter_results(plan: _Plan, todo: Sequence[Task]):
-    """Yield (task, entry or exception) as tasks complete."""
+def _iter_results(plan: _Plan, todo: Sequence[Task], meanwhile=None):
+    """Yield (task, entry or exception) as tasks complete.  `meanwhile()`, when given,
+    runs once the tasks are with the workers (a pool or a cluster), before the first
+    result: what this process can do while it would only wait."""
     if not todo:
         return
     if plan.executor == "dask":
-        yield from _iter_dask(plan, todo)
+        yield from _iter_dask(plan, todo, meanwhile)
         return
     fdir = str(plan.fmu_dir.resolve())
     if plan.jobs == 1 or len(todo) == 1:
@@ -939,6 +960,8 @@ def _iter_results(plan: _Plan, todo: Sequence[Task]):
                              initializer=_pool_init, initargs=(os.getpid(),)) as pool:
         futs = {pool.submit(run_task, t.to_dict(), fdir): t for t in todo}
         try:
+            if meanwhile is not None:
+                meanwhile()
             for fut in as_completed(futs):
                 exc = fut.exception()
                 yield futs[fut], (exc if exc is not None else fut.result())
@@ -948,7 +971,7 @@ def _iter_results(plan: _Plan, todo: Sequence[Task]):
             raise
 
 
-def _iter_dask(plan: _Plan, todo: Sequence[Task]):
+def _iter_dask(plan: _Plan, todo: Sequence[Task], meanwhile=None):
     """Yield (task, entry or exception) as the Dask tasks complete; SweepClusterError
     when the cluster goes away (the scheduler connection lost, or no worker left for
     NO_WORKER_TIMEOUT_ENV seconds), rather than waiting forever or distributed's
@@ -966,6 +989,8 @@ def _iter_dask(plan: _Plan, todo: Sequence[Task]):
         futs[f] = t
     pending, watch = set(futs), _ClusterWatch(client)
     try:
+        if meanwhile is not None:
+            meanwhile()
         while pending:
             try:
                 done, pending = distributed.wait(list(pending), timeout=1.0,
@@ -1236,7 +1261,8 @@ def _execute_locked(plan: _Plan, t0: float) -> SweepResult:
     bar = _Bar(total=len(plan.tasks), initial=n_resumed, unit="curve", file=sys.stderr,
                desc=f"sweep {plan.tasks[0].method}", disable=disable, leave=False)
     n_new = 0
-    results = _iter_results(plan, todo)
+    # the summary's and the figures' imports while the workers compute, not after them
+    results = _iter_results(plan, todo, lambda: report.import_ahead(plan.plots))
     try:
         for t, res in results:
             if isinstance(res, BaseException):
@@ -1288,7 +1314,9 @@ def _execute_locked(plan: _Plan, t0: float) -> SweepResult:
     if plan.plots:
         _hold("figures")
     with _writing(f"the figures in {out}"):
-        figures = report.write_figures(curves, out) if plan.plots else {}
+        shown = report.figure_plan(curves, out) if plan.plots else {}
+        with _figure_pool(plan, len(shown)) as pool:
+            figures = report.draw_figures(shown, pool)
     wall = time.perf_counter() - t0
     res = SweepResult(out, list(plan.tasks), table, rows, summary, figures, n_new, n_resumed,
                       wall, plan.jobs, plan.executor)
@@ -1349,8 +1377,9 @@ Bad input exits with code 2 and one line on stderr before anything is written.
 
 
 def register_cli(subparsers) -> None:
+    from .cli import VERBS
     p = subparsers.add_parser(
-        "sweep", help="parameter studies through the FMUs (the article's figures by default)",
+        "sweep", help=VERBS["sweep"].help,
         description="Transmissibility of the mounts over parameter grids, computed through\n"
                     "the FMUs and checked against the closed form: a tidy table, the\n"
                     "article's figures, a summary; parallel, distributed and resumable.",
