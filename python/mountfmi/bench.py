@@ -80,6 +80,8 @@ from typing import Callable, Optional
 
 import numpy as np
 
+from . import data
+
 __all__ = ["SECTIONS", "GOALS", "run_bench", "naive_point", "naive_curve", "register_cli",
            "format_table", "main"]
 
@@ -748,7 +750,7 @@ def _startup_env() -> dict:
     """The subprocesses' environment: this mountfmi first on the path, bytecode cache on."""
     env = dict(os.environ)
     env.pop("PYTHONDONTWRITEBYTECODE", None)
-    root = str(Path(__file__).resolve().parents[1])
+    root = str(data.package_dir().parent)
     env["PYTHONPATH"] = os.pathsep.join([root, *filter(None, [env.get("PYTHONPATH")])])
     return env
 
