@@ -33,8 +33,8 @@ pytest.importorskip("build", reason="the wheel tests build with `build` (the tes
 
 
 def _epoch() -> str:
-    return subprocess.run(["git", "-C", str(ROOT), "log", "-1", "--format=%ct"],
-                          capture_output=True, text=True, check=True).stdout.strip()
+    from mountfmi.release import source_date_epoch
+    return str(source_date_epoch(ROOT))
 
 
 def _clean_env(**extra) -> dict:

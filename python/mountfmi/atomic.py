@@ -9,9 +9,13 @@ from __future__ import annotations
 import contextlib
 import os
 import tempfile
+import zipfile
 from pathlib import Path
 
-__all__ = ["atomic_path", "oserror_about"]
+__all__ = ["atomic_path", "oserror_about", "write_zip", "ZIP_DATE"]
+
+#: The date of every entry of the zips the project writes: their bytes follow their content.
+ZIP_DATE = (1980, 1, 1, 0, 0, 0)
 
 
 @contextlib.contextmanager
@@ -44,3 +48,18 @@ def oserror_about(exc: OSError, path: Path) -> OSError:
     new = type(exc)(exc.errno, exc.strerror or str(exc), str(path)) if exc.errno else \
         OSError(None, str(exc) or type(exc).__name__, str(path))
     return new
+
+
+def write_zip(path, entries: dict, *, method: int = zipfile.ZIP_DEFLATED,
+              date_time: tuple = ZIP_DATE, compresslevel: int | None = None) -> Path:
+    """A deterministic zip, written atomically: `entries` (name -> bytes) in sorted order,
+    one date, mode 0644, one compression method.  The FMUs, SSP files, containers and
+    release archives are all written by this one function."""
+    path = Path(path)
+    with atomic_path(path) as tmp, zipfile.ZipFile(tmp, "w") as z:
+        for name in sorted(entries):
+            info = zipfile.ZipInfo(name, date_time=date_time)
+            info.external_attr = 0o644 << 16
+            info.compress_type = method
+            z.writestr(info, entries[name], compresslevel=compresslevel)
+    return path

@@ -27,7 +27,6 @@ import json
 import os
 import shutil
 import tempfile
-import zipfile
 from pathlib import Path
 from typing import Mapping, Sequence
 
@@ -35,6 +34,7 @@ import attrs
 import fmpy
 
 from . import data, mounts
+from .atomic import write_zip
 
 __all__ = ["ContainerError", "QUARTER_CAR_CONNECTIONS", "QUARTER_CAR_OUTPUTS",
            "build_container", "quarter_car_container", "reference_loop", "container_available"]
@@ -43,7 +43,6 @@ QUARTER_CAR_CONNECTIONS = (("base.s", "mount.s_a"), ("base.v", "mount.v_a"),
                            ("body.s", "mount.s_b"), ("body.v", "mount.v_b"),
                            ("mount.f_b", "body.f"))
 QUARTER_CAR_OUTPUTS = ("body.s", "body.v", "body.a", "mount.f_b", "base.s", "base.v")
-_ZIP_DATE = (1980, 1, 1, 0, 0, 0)
 
 
 class ContainerError(Exception):
@@ -210,14 +209,7 @@ def build_container(out_path: str | os.PathLike, components: Mapping[str, str | 
         for p in sorted(unzipdir.rglob("*")):
             if p.is_file():
                 entries[p.relative_to(unzipdir).as_posix()] = p.read_bytes()
-        tmp_out = out_path.with_suffix(".fmu.tmp")
-        with zipfile.ZipFile(tmp_out, "w", zipfile.ZIP_DEFLATED) as z:
-            for name in sorted(entries):
-                info = zipfile.ZipInfo(name, date_time=_ZIP_DATE)
-                info.external_attr = 0o644 << 16
-                info.compress_type = zipfile.ZIP_DEFLATED
-                z.writestr(info, entries[name])
-        os.replace(tmp_out, out_path)
+        write_zip(out_path, entries)
     return out_path
 
 

@@ -26,10 +26,10 @@ import shutil
 import subprocess
 import sys
 import tempfile
-import zipfile
 from pathlib import Path
 
 from . import __version__, data
+from .atomic import write_zip
 
 __all__ = ["ReleaseError", "source_date_epoch", "build_dists", "fmu_bundle",
            "modelica_bundle", "write_sums", "release", "register_cli"]
@@ -62,18 +62,8 @@ def _zip_date(epoch: int) -> tuple:
 
 
 def _write_zip(path: Path, entries: dict[str, bytes], epoch: int) -> Path:
-    """A zip of `entries` (name -> bytes): sorted, deflated, one date, mode 0644."""
-    date = _zip_date(epoch)
-    tmp = path.with_name(path.name + ".part")
-    with zipfile.ZipFile(tmp, "w") as z:
-        for name in sorted(entries):
-            info = zipfile.ZipInfo(name, date)
-            info.compress_type = zipfile.ZIP_DEFLATED
-            info.create_system = 3
-            info.external_attr = 0o100644 << 16
-            z.writestr(info, entries[name], compresslevel=9)
-    os.replace(tmp, path)
-    return path
+    """A release archive: `atomic.write_zip` dated at the release's epoch, deflated at 9."""
+    return write_zip(path, entries, date_time=_zip_date(epoch), compresslevel=9)
 
 
 def _folder_entries(folder: Path, prefix: str, suffixes=None) -> dict[str, bytes]:

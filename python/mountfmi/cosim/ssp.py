@@ -41,13 +41,13 @@ import dataclasses
 import json
 import os
 import shutil
-import zipfile
 from pathlib import Path
 from typing import Mapping
 
 import numpy as np
 from lxml import etree
 
+from ..atomic import write_zip
 from .assembly import Assembly, AssemblyError, Component, Connection, ExternalInput, _split
 
 __all__ = ["write_ssp", "read_ssp", "parameter_set", "validate_ssd", "SCHEMA_DIR", "SSPError"]
@@ -58,7 +58,6 @@ NS = {
     "ssv": "http://ssp-standard.org/SSP1/SystemStructureParameterValues",
 }
 MF_NS = "urn:mountfmi:ssp"
-_ZIP_DATE = (1980, 1, 1, 0, 0, 0)     # entries dated as in the FMUs: the bytes follow the content
 SIGNAL_ANNOTATION = "org.mountfmi.signal"
 DERIVATIVE_ANNOTATION = "org.mountfmi.derivative"
 ALIASES_ANNOTATION = "org.mountfmi.aliases"
@@ -302,24 +301,11 @@ def write_ssp(assembly: Assembly, path: str | os.PathLike, *, parameters: str = 
     _validate(root, "SystemStructureDescription.xsd", "SystemStructure.ssd")
     ssd = etree.tostring(root, xml_declaration=True, encoding="UTF-8", pretty_print=True)
     path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(path.name + ".part")
-    try:
-        entries = {"SystemStructure.ssd": ssd}
-        if ssv_bytes is not None:
-            entries["resources/parameters.ssv"] = ssv_bytes
-        entries.update({res: Path(src).read_bytes() for src, res in resources.items()})
-        with zipfile.ZipFile(tmp, "w") as z:
-            for name in sorted(entries):      # the same assembly gives the same bytes
-                info = zipfile.ZipInfo(name, _ZIP_DATE)
-                info.compress_type = zipfile.ZIP_DEFLATED
-                info.external_attr = 0o644 << 16
-                z.writestr(info, entries[name])
-        os.replace(tmp, path)
-    except BaseException:
-        with contextlib.suppress(OSError):
-            os.unlink(tmp)
-        raise
-    return path
+    entries = {"SystemStructure.ssd": ssd}
+    if ssv_bytes is not None:
+        entries["resources/parameters.ssv"] = ssv_bytes
+    entries.update({res: Path(src).read_bytes() for src, res in resources.items()})
+    return write_zip(path, entries)        # the same assembly gives the same bytes
 
 
 # -------------------------------------------------------------------------- reading

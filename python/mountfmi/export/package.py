@@ -47,6 +47,7 @@ import fmpy
 import pymoca
 
 from .. import data
+from ..atomic import write_zip
 from . import catalogue, codegen, docpage, frontend, metadata, structure, toolchain, transfer
 
 __all__ = ["BuildError", "BuildResult", "build_fmu", "build_all", "list_models", "read_catalogue",
@@ -60,7 +61,6 @@ DEFAULT_OUT = data.fmu_dir()        # the project's FMUs (`build` writes to data
 DEFAULT_PACKAGE = "MountFMI.FMUs"
 FMI3_SUBDIR = "fmi3"        # FMI 3 variants live in <out>/fmi3/<Model>.fmu
 MANIFEST_KEY3 = "fmi3_models"
-_ZIP_DATE = (1980, 1, 1, 0, 0, 0)
 _ZIP_METHOD = zipfile.ZIP_STORED   # see _zip
 _HEADERS = ("fmi2Functions.h", "fmi2FunctionTypes.h", "fmi2TypesPlatform.h",
             "fmi3Functions.h", "fmi3FunctionTypes.h", "fmi3PlatformTypes.h")
@@ -432,14 +432,7 @@ def _zip(path: Path, entries: dict[str, bytes]) -> None:
     (not deflated): successive builds then differ in a few bytes where their contents do,
     which git deltas to almost nothing, where deflate's output changes after the first
     changed byte of each entry.  The wheel and the release archive deflate the FMUs again."""
-    tmp = path.with_suffix(".fmu.tmp")
-    with zipfile.ZipFile(tmp, "w", _ZIP_METHOD) as z:
-        for name in sorted(entries):
-            info = zipfile.ZipInfo(name, date_time=_ZIP_DATE)
-            info.external_attr = 0o644 << 16
-            info.compress_type = _ZIP_METHOD
-            z.writestr(info, entries[name])
-    os.replace(tmp, path)  # never leave a half-written FMU behind
+    write_zip(path, entries, method=_ZIP_METHOD)   # atomic: never a half-written FMU
 
 
 def _resources(explicit: structure.ExplicitModel) -> dict[str, str]:
