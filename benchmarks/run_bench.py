@@ -9,7 +9,7 @@ try:
 except ImportError:
     sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "python"))
 
-from mountfmi.bench import main
+from mountfmi.tools.bench import main
 
 if __name__ == "__main__":
     sys.exit(main())

@@ -3,11 +3,11 @@
 A "measurement" first: a virtual test of the type II quarter car through its FMU, at
 parameters the fit is not told (C = 1400 N·s/m, Kd = 5000 N/m), excited by band-limited
 random base motion and estimated by Welch's H1 with its coherence — what a shaker test
-and an analyser give. It is written as a CSV with `mountfmi.measured.write_csv` and read
+and an analyser give. It is written as a CSV with `mountfmi.rig.measured.write_csv` and read
 back with `read_csv`, as a file from a test lab would be (UFF 58 works the same way
 through `read_uff`).
 
-Then `mountfmi.fit.fit` fits the type II model's exact T(s) (the one the exporter
+Then `mountfmi.rig.fit.fit` fits the type II model's exact T(s) (the one the exporter
 derived from the mount's equations) to it over 0.2–20 Hz, with M and K known and C and
 Kd free, weighting each bin by its coherence; the same as
 
@@ -24,10 +24,10 @@ import numpy as np
 
 from _example import main, require, setup
 
-from mountfmi import measured
+from mountfmi.rig import measured
 from mountfmi.estimate import FRF
 from mountfmi.experiment import transmissibility
-from mountfmi.fit import fit, plot_fit
+from mountfmi.rig.fit import fit, plot_fit
 
 TRUTH = {"M": 250.0, "K": 16000.0, "C": 1400.0, "Kd": 5000.0}
 

@@ -314,7 +314,7 @@ from pathlib import Path
 from mountfmi.cosim import quarter_car, simulate
 from mountfmi.cosim.ssp import read_ssp, write_ssp
 from mountfmi.excitation import Sine
-from mountfmi import container
+from mountfmi.cosim import container
 a = quarter_car("sls", "stitched", params={{"M": 280.0, "Kd": 7000.0}}, base=Sine(0.01, 2.0))
 assert a.component("body").parameters == {{"M": 280.0}}
 assert a.component("mount").parameters == {{"Kd": 7000.0}}

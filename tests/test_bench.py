@@ -1,4 +1,4 @@
-"""mountfmi.bench: `bench --quick` runs, writes valid JSON with all five sections, and its
+"""mountfmi.tools.bench: `bench --quick` runs, writes valid JSON with all five sections, and its
 accuracy columns hold. No timing assertions: speeds depend on the machine and its load
 (the goals' pass/miss is the benchmark's output, not a test)."""
 import json
@@ -11,7 +11,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from mountfmi import bench, cli
+from mountfmi import cli
+from mountfmi.tools import bench
 from mountfmi import closedform as cf
 
 REPO = Path(__file__).resolve().parents[1]

@@ -23,7 +23,8 @@ import numpy as np
 import pytest
 from scipy import linalg, signal
 
-from mountfmi import comfort, fmu, twomass
+from mountfmi import fmu
+from mountfmi.vehicle import comfort, twomass
 from mountfmi.cosim.assembly import AssemblyError
 from mountfmi.excitation import ISO8608_GD0, ISO8608Road, Sine
 from test_twomass import two_mass_fmus

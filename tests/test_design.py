@@ -12,7 +12,8 @@ import math
 import numpy as np
 import pytest
 
-from mountfmi import cli, design
+from mountfmi import cli
+from mountfmi.vehicle import design
 from test_twomass import two_mass_fmus
 
 SMALL = dict(C_values=(400.0, 1000.0, 2000.0), Kd_values=(1600.0, 8000.0, 16000.0))

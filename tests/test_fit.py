@@ -1,4 +1,4 @@
-"""Fitting mount parameters to a measured transmissibility (mountfmi.fit).
+"""Fitting mount parameters to a measured transmissibility (mountfmi.rig.fit).
 
 * noise-free data of every closed-form mount: the parameters come back to 1e-6 from the
   automatic start (guess from the peak, multistart);
@@ -17,7 +17,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from mountfmi import cli, closedform as cf, fit, measured, rig
+from mountfmi import cli, closedform as cf
+from mountfmi.rig import fit, measured, hammer as rig
 from mountfmi.estimate import FRF
 
 REPO = Path(__file__).resolve().parents[1]

@@ -23,6 +23,7 @@ from pathlib import Path
 import pytest
 
 from mountfmi import fmu, sweep
+from mountfmi.sweep import cluster
 
 REPO = Path(__file__).resolve().parents[1]
 FMUS = REPO / "fmus"
@@ -564,7 +565,7 @@ def test_pool_worker_whose_parent_was_killed_removes_its_folder(tmp_path):
 # ------------------------------------------------------------------ Dask workers' FMU folders
 
 def _bundle(names=("Body.fmu", "fmi3/Body.fmu")):
-    return sweep._fmu_bundle(FMUS, names)
+    return cluster._fmu_bundle(FMUS, names)
 
 
 @pytest.fixture
@@ -572,18 +573,18 @@ def private_tmp(tmp_path, monkeypatch):
     d = tmp_path / "tmp"
     d.mkdir(mode=0o700)
     monkeypatch.setattr("tempfile.tempdir", str(d))
-    monkeypatch.setattr(sweep, "_fmu_dirs", {})
+    monkeypatch.setattr(cluster, "_fmu_dirs", {})
     return d
 
 
 def test_dask_folder_is_written_once_and_reused(private_tmp):
     digest, blobs = _bundle()
-    d = Path(sweep._materialize_fmus(digest, blobs))
+    d = Path(cluster._materialize_fmus(digest, blobs))
     assert d == private_tmp / f"mountfmi-dask-fmus-{digest[:16]}"
     assert (d / "fmi3" / "Body.fmu").read_bytes() == blobs["fmi3/Body.fmu"]
-    sweep._fmu_dirs.clear()                      # a new worker process
+    cluster._fmu_dirs.clear()                      # a new worker process
     mtime = (d / "Body.fmu").stat().st_mtime_ns
-    assert Path(sweep._materialize_fmus(digest, blobs)) == d
+    assert Path(cluster._materialize_fmus(digest, blobs)) == d
     assert (d / "Body.fmu").stat().st_mtime_ns == mtime
 
 
@@ -631,7 +632,7 @@ def test_dask_folder_planted_or_changed_is_not_used(private_tmp, how, capfd):
     from mountfmi import cache
     digest, blobs = _bundle()
     planted = _plant(private_tmp, digest, blobs, how)
-    d = Path(sweep._materialize_fmus(digest, blobs))
+    d = Path(cluster._materialize_fmus(digest, blobs))
     assert cache.tree_manifest(d, ignore=[".complete"]) == {
         n: hashlib.sha256(b).hexdigest() for n, b in blobs.items()}   # exactly, privately
     if how in OURS_BUT_WRONG:
@@ -644,10 +645,10 @@ def test_dask_folder_planted_or_changed_is_not_used(private_tmp, how, capfd):
 def test_dask_bundle_must_match_its_digest(private_tmp):
     digest, blobs = _bundle()
     with pytest.raises(sweep.SweepError, match="does not match its digest"):
-        sweep._materialize_fmus("0" * 64, blobs)
+        cluster._materialize_fmus("0" * 64, blobs)
     bad = {"../Body.fmu": b"x"}
     with pytest.raises(sweep.SweepError, match="bad entry name"):
-        sweep._materialize_fmus(sweep._bundle_digest(bad), bad)
+        cluster._materialize_fmus(cluster._bundle_digest(bad), bad)
 
 
 def test_dask_workers_leave_no_extraction_folder(tmp_path):

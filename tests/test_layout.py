@@ -67,3 +67,57 @@ def test_no_import_cycle():
     assert not cycles, "import cycles among mountfmi modules: " + "; ".join(
         " -> ".join(f"{a} (line {g.edges[a, b]['line']})" for a, b in zip(c, c[1:] + c[:1]))
         + f" -> {c[0]}" for c in cycles)
+
+
+#: The flow, upstream first: a module may import its own floor and those above it, never
+#: one below. Each entry is a top-level module or package of mountfmi; the annexes
+#: (the studies beyond the article, then the maintainers' tools) come after the flow.
+FLOORS = [
+    ("base", {"atomic", "cache", "data"}),
+    (".mo -> FMU", {"export"}),
+    ("FMU", {"fmu"}),
+    ("command line", {"cli"}),
+    ("catalogue", {"mounts", "parameters", "closedform"}),
+    ("signals", {"excitation"}),
+    ("master", {"cosim"}),
+    ("estimators", {"estimate"}),
+    ("reports", {"report", "plots"}),
+    ("experiment", {"experiment"}),
+    ("sweep", {"sweep"}),
+    ("entry point", {"__main__"}),
+    ("annex: vehicle studies", {"vehicle"}),
+    ("annex: test rig", {"rig"}),
+    ("annex: tools", {"tools"}),
+]
+
+
+def _floor(module: str) -> int:
+    top = module.split(".")[1] if "." in module else module
+    for i, (_, names) in enumerate(FLOORS):
+        if top in names:
+            return i
+    raise AssertionError(f"{module}: not on any floor of FLOORS (add it where it belongs)")
+
+
+def test_top_level_is_the_flow():
+    """Every top-level module or package stands on one floor, and the top level holds only
+    the flow, `cli` and the three annex packages."""
+    tops = {p.stem for p in PACKAGE.glob("*.py")} | {
+        p.name for p in PACKAGE.iterdir() if (p / "__init__.py").is_file()}
+    on_floors = set().union(*(names for _, names in FLOORS))
+    assert tops - {"__init__"} == on_floors
+
+
+def test_no_module_reaches_back_up_the_flow():
+    g = import_graph()
+    back = [(a, b) for a, b in g.edges if a != "mountfmi" and b != "mountfmi"
+            and _floor(b) > _floor(a)]
+    assert not back, "imports against the flow: " + "; ".join(
+        f"{a} (floor {FLOORS[_floor(a)][0]!r}, line {g.edges[a, b]['line']}) imports "
+        f"{b} (floor {FLOORS[_floor(b)][0]!r})" for a, b in sorted(back))
+
+
+def test_floor_check_can_fail():
+    """An edge from the master back to the sweep would be found."""
+    assert _floor("mountfmi.sweep.run") > _floor("mountfmi.cosim.master")
+    assert _floor("mountfmi.tools.bench") > _floor("mountfmi.vehicle.design") > _floor("mountfmi.sweep")

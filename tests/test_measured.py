@@ -1,4 +1,4 @@
-"""Measured transmissibilities in and out (mountfmi.measured): CSV and UFF dataset 58.
+"""Measured transmissibilities in and out (mountfmi.rig.measured): CSV and UFF dataset 58.
 
 Round trips through real files (UFF written by pyuff, ASCII and binary, as Test.Lab
 exports), the column/format variants the CSV reader accepts, dataset selection in a
@@ -7,9 +7,9 @@ UFF file with several functions, and clear errors for files that cannot be used.
 import numpy as np
 import pytest
 
-from mountfmi import measured
+from mountfmi.rig import measured
 from mountfmi.estimate import FRF
-from mountfmi.rig import transmissibility
+from mountfmi.rig.hammer import transmissibility
 
 F = np.arange(5.0, 200.0 + 1e-9, 0.5)
 

@@ -1,4 +1,4 @@
-"""The virtual impact-hammer rig (mountfmi.rig, FMUs RigParallel / RigSeries).
+"""The virtual impact-hammer rig (mountfmi.rig.hammer, FMUs RigParallel / RigSeries).
 
 * the Prony pad: loss factor 0.61 +- 0.002 over 10-100 Hz, storage k_pad at 31.62 Hz, and
   fit_prony reproduces the Modelica defaults;
@@ -23,7 +23,8 @@ import numpy as np
 import pytest
 from scipy import signal
 
-from mountfmi import cli, fmu, rig
+from mountfmi import cli, fmu
+from mountfmi.rig import hammer as rig
 
 REPO = Path(__file__).resolve().parents[1]
 BAND = (10.0, 100.0)
@@ -215,7 +216,7 @@ def test_cli_rig_writes_csv_uff_png_summary(fmu_dir, tmp_path, capsys):
         assert (out / name).is_file(), name
     summary = json.loads((out / "summary.json").read_text())
     assert summary["params"]["K"] == 6500.0 and len(summary["results"]) == 2
-    from mountfmi import measured
+    from mountfmi.rig import measured
     frf = measured.read_csv(out / "rig-series.csv")
     assert frf.s_real == pytest.approx(2.0) and frf.coherence is not None
     if (out / "rig-series.uff").exists():

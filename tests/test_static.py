@@ -1,15 +1,15 @@
-"""Static load: mountfmi.static against time simulations of the two-mass FMUs with
+"""Static load: mountfmi.vehicle.static against time simulations of the two-mass FMUs with
 gravity (g = 9.81): the travel (mount compression) settles at -sag for the parallel mount
 and type II, and falls at the creep velocity M g / C for the series mount and type I;
 the tyre carries (M + m_u) g and deflects by (M + m_u) g / kt. fmpy Co-Simulation with the
-road input at rest; the closed-form numbers of mountfmi.static are never compared with
+road input at rest; the closed-form numbers of mountfmi.vehicle.static are never compared with
 themselves.
 """
 import fmpy
 import numpy as np
 import pytest
 
-from mountfmi import static, twomass
+from mountfmi.vehicle import static, twomass
 from test_twomass import two_mass_fmus
 
 G = 9.81

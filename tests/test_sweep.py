@@ -16,6 +16,7 @@ import numpy as np
 import pytest
 
 from mountfmi import cli, sweep
+from mountfmi.sweep import journal as sweep_journal, worker
 
 REPO = Path(__file__).resolve().parents[1]
 PYDIR = REPO / "python"
@@ -221,7 +222,7 @@ def test_figures_drawn_side_by_side_are_those_drawn_one_by_one(tmp_path, monkeyp
     import contextlib
     tasks = sweep.SweepSpec(mounts=["parallel", "series"], varied={"C": [400.0, 1000.0, 2000.0]},
                             freq=FAST, method="linearize").tasks()
-    pools, real = [], sweep._figure_pool
+    pools, real = [], worker._figure_pool
 
     @contextlib.contextmanager
     def spy(plan, figures):
@@ -229,8 +230,8 @@ def test_figures_drawn_side_by_side_are_those_drawn_one_by_one(tmp_path, monkeyp
             pools.append(pool)
             yield pool
 
-    monkeypatch.setattr(sweep, "_figure_pool", spy)
-    forks = sweep._mp_context().get_start_method() == "fork"
+    monkeypatch.setattr(worker, "_figure_pool", spy)
+    forks = worker._mp_context().get_start_method() == "fork"
     one = sweep.run_sweep(tasks, tmp_path / "one", jobs=1, progress=False)
     two = sweep.run_sweep(tasks, tmp_path / "two", jobs=2, progress=False)
     assert pools[0] is None and (pools[1] is not None) == forks
@@ -504,7 +505,7 @@ def test_edited_journal_entry_is_recomputed_with_a_note(tmp_path, fast_reference
     journal = sorted((out / "journal").glob("*.json"))
     for p in journal:
         entry = json.loads(p.read_text())
-        assert entry[sweep.CHECKSUM] == sweep._entry_sha256(entry)
+        assert entry[sweep.CHECKSUM] == sweep_journal._entry_sha256(entry)
     edited = json.loads(journal[2].read_text())
     edited["rows"][5][1] *= 1.5                       # |T| at one frequency, 50 % off
     journal[2].write_text(json.dumps(edited))
@@ -513,7 +514,7 @@ def test_edited_journal_entry_is_recomputed_with_a_note(tmp_path, fast_reference
     journal[4].write_text(json.dumps(unsigned))
     swapped = json.loads(journal[6].read_text())
     swapped["task"]["params"]["C"] += 1.0          # another task's entry under this name,
-    swapped[sweep.CHECKSUM] = sweep._entry_sha256(swapped)   # even with a right checksum
+    swapped[sweep.CHECKSUM] = sweep_journal._entry_sha256(swapped)   # even with a right checksum
     journal[6].write_text(json.dumps(swapped))
     capsys.readouterr()
     tasks = sweep.article_study(freq=FAST, method="linearize")
@@ -528,7 +529,7 @@ def test_edited_journal_entry_is_recomputed_with_a_note(tmp_path, fast_reference
         assert [n for n in notes if p.name in n and why in n], (p.name, why, notes)
     for p in (journal[2], journal[4], journal[6]):   # rewritten, with a valid checksum
         entry = json.loads(p.read_text())
-        assert entry[sweep.CHECKSUM] == sweep._entry_sha256(entry)
+        assert entry[sweep.CHECKSUM] == sweep_journal._entry_sha256(entry)
     # the CLI says the same, one line per entry, and exits 0
     edited = json.loads(journal[0].read_text())
     edited["rows"][0][2] = -edited["rows"][0][2]

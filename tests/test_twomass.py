@@ -1,4 +1,4 @@
-"""Two-mass quarter car: the closed forms of mountfmi.twomass against the FMUs.
+"""Two-mass quarter car: the closed forms of mountfmi.vehicle.twomass against the FMUs.
 
 The FMUs (FMUs.TwoMassQuarterCar<Mount>) are linearised with their own directional
 derivatives (mountfmi.fmu.linearize); every output (body, body acceleration, wheel,
@@ -17,7 +17,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from mountfmi import comfort, fmu, mounts, twomass
+from mountfmi import fmu, mounts
+from mountfmi.vehicle import comfort, twomass
 
 REPO = Path(__file__).resolve().parents[1]
 FREQ = np.logspace(-1, 2, 150)

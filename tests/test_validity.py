@@ -201,7 +201,7 @@ def test_summary_peak_is_located_on_the_curve():
 # ------------------------------------------------------------------ design
 
 def test_design_warns_when_its_two_sources_disagree(tmp_path, monkeypatch, capsys):
-    from mountfmi import comfort, design
+    from mountfmi.vehicle import comfort, design
     exact = comfort.closed_form_frf
 
     def off_by_one_percent(mount, **params):   # a wrong FRF source

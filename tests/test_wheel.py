@@ -33,7 +33,7 @@ pytest.importorskip("build", reason="the wheel tests build with `build` (the tes
 
 
 def _epoch() -> str:
-    from mountfmi.release import source_date_epoch
+    from mountfmi.tools.release import source_date_epoch
     return str(source_date_epoch(ROOT))
 
 

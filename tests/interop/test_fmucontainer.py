@@ -2,7 +2,7 @@
 `test` extra).
 
 * `fmucontainer` builds the stitched quarter car (BaseExcitation -> mount -> Body, the
-  links of `mountfmi.container.QUARTER_CAR_CONNECTIONS`) of every mount of the catalogue
+  links of `mountfmi.cosim.container.QUARTER_CAR_CONNECTIONS`) of every mount of the catalogue
   into one container FMU, FMI 2 from fmus/ and FMI 3 from fmus/fmi3/, at two internal steps
   h = 2 ms and 1 ms.  Its container is a Jacobi master without input derivatives, so the
   coupling is first order in h.  fmpy runs each container; |T| is the body's steady-state
@@ -47,7 +47,7 @@ import pytest
 from interop_helpers import edited_copy
 
 from mountfmi import data, mounts
-from mountfmi.container import QUARTER_CAR_CONNECTIONS
+from mountfmi.cosim.container import QUARTER_CAR_CONNECTIONS
 from mountfmi.estimate import sine_fit
 
 fmt = pytest.importorskip("fmu_manipulation_toolbox")

@@ -8,9 +8,9 @@ The documented lists come from elsewhere than the FMUs' own variable tables:
   exporter derives from the equations (fmus/manifest.json "transfer": K, C, Cd, Kd, M) --
   so every settable parameter changes the dynamics;
 * the body: the quarter car's transfer parameters less the force element's (M);
-* the two-mass quarter cars: the mount's, the wheel's (mountfmi.twomass.DEFAULTS) and
-  the gravity `g` of the design study (mountfmi.design);
-* the rigs: mountfmi.rig.DEFAULTS;
+* the two-mass quarter cars: the mount's, the wheel's (mountfmi.vehicle.twomass.DEFAULTS) and
+  the gravity `g` of the design study (mountfmi.vehicle.design);
+* the rigs: mountfmi.rig.hammer.DEFAULTS;
 * the base-motion sources: the envelope every source has (cosim.SOURCE_ENVELOPE) and the
   parameters cosim.base_source sets to make a harness signal of that kind.
 Both FMI versions; an FMI 3 array parameter (f, A, phi) is one name, FMI 2 has its
@@ -25,7 +25,9 @@ import xml.etree.ElementTree as ET
 import pytest
 from interop_helpers import edited_copy
 
-from mountfmi import data, excitation as ex, rig, twomass
+from mountfmi import data, excitation as ex
+from mountfmi.rig import hammer as rig
+from mountfmi.vehicle import twomass
 from mountfmi.cosim.assembly import SOURCE_ENVELOPE, base_source
 from mountfmi.fmu import read_entry
 
@@ -44,7 +46,7 @@ SIGNALS = {
     "road": ex.ISO8608Road("A", 20.0, dn=0.01),
     "table": ex.Table([0.0, 1.0, 2.0, 3.0], [0.0, 0.01, 0.0, -0.01]),
 }
-GRAVITY = "g"   # the two-mass quarter car's, set by mountfmi.design for the static load
+GRAVITY = "g"   # the two-mass quarter car's, set by mountfmi.vehicle.design for the static load
 
 
 def interface_parameters(path) -> set[str]:

@@ -6,7 +6,7 @@ import pytest
 import fmpy
 from fmpy.validation import validate_fmu
 
-from mountfmi import container as C
+from mountfmi.cosim import container as C
 
 pytestmark = pytest.mark.skipif(C.container_available() is not None,
                                 reason=str(C.container_available()))

@@ -10,7 +10,7 @@ import numpy as np
 import fmpy
 from fmpy.util import read_csv, validate_result
 
-from mountfmi import crosscheck, regression
+from mountfmi.tools import crosscheck, regression
 
 REPO = Path(__file__).resolve().parents[2]
 MODELS = ["QuarterCarSeries", "SeriesMount", "BaseExcitation"]

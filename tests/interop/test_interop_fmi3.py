@@ -15,7 +15,7 @@ from fmpy import fmi3
 from fmpy.validation import validate_fmu
 
 from mountfmi import fmu as F
-from mountfmi import regression
+from mountfmi.tools import regression
 from mountfmi.export import package
 
 from interop_helpers import MODELS

@@ -9,7 +9,7 @@ import pytest
 import fmpy
 from fmpy.build import build_platform_binary
 
-from mountfmi import regression
+from mountfmi.tools import regression
 
 
 def _simulate(path, fmi_type, md):

@@ -66,7 +66,7 @@ FMU_SPECS = {
     "TwoMassQuarterCarTypeII": dict(params={**M_PARAM, **MOUNT_PARAMS, **KD, **WHEEL},
                                     **TWO_MASS_IO),
 }
-# the impact-hammer rig of the article's section 4 (Vehicles.ImpactRig, mountfmi.rig)
+# the impact-hammer rig of the article's section 4 (Vehicles.ImpactRig, mountfmi.rig.hammer)
 RIG_PARAMS = {"M": (0.285, "kg"), "K": (7000.0, "N/m"), "k_pad": (8000.0, "N/m"),
               "g_inf": (0.4117, "1"), "g_1": (0.3991, "1"), "tau_1": (0.01687, "s"),
               "g_2": (0.4846, "1"), "tau_2": (0.003984, "s"), "g_3": (2.040, "1"),

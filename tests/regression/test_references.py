@@ -4,7 +4,7 @@ from pathlib import Path
 
 import pytest
 
-from mountfmi import regression
+from mountfmi.tools import regression
 
 FMUS = sorted(regression.FMU_DIR.glob("*.fmu"))
 OUT = Path(__file__).resolve().parents[2] / "ci-output" / "regression"

@@ -12,7 +12,8 @@ import pytest
 
 import fmpy
 
-from mountfmi import cli, regress, regression
+from mountfmi import cli
+from mountfmi.tools import regress, regression
 
 REPO = Path(__file__).resolve().parents[2]
 FMUS = REPO / "fmus"

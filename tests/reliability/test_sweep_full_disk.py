@@ -91,6 +91,7 @@ def half_written(out, reference):
     table, a summary that does not parse, a PNG that is cut, a journal entry whose
     checksum does not match."""
     from mountfmi import sweep
+    from mountfmi.sweep import journal
     bad = []
     for root, _, names in os.walk(out):
         bad += [os.path.join(root, n) for n in names if n.endswith(".tmp")]
@@ -108,7 +109,7 @@ def half_written(out, reference):
             bad.append(f"{p.name}: {png_problem(p)}")
     for p in (out / "journal").glob("*.json") if (out / "journal").is_dir() else ():
         entry = json.loads(p.read_text())
-        if entry.get(sweep.CHECKSUM) != sweep._entry_sha256(entry):
+        if entry.get(sweep.CHECKSUM) != journal._entry_sha256(entry):
             bad.append(f"journal entry {p.name} is not complete")
     return bad
 

@@ -36,7 +36,7 @@ equation
     Documentation(info="<html>
 <p>The article's impact-hammer test (section 4) with the series suspension module
 (Figure 7b, <code>Mounts.SpringsOnPad</code>) in one FMU, for the virtual test of
-<code>python -m mountfmi rig</code> (<code>mountfmi.rig</code>).</p>
+<code>python -m mountfmi rig</code> (<code>mountfmi.rig.hammer</code>).</p>
 <ul>
 <li>Input: <code>f_hammer</code> [N], the hammer force on the base. It has no declared
 derivative; a master that passes <code>fmi2SetRealInputDerivatives</code> for it gets the

@@ -39,7 +39,7 @@ damper uses it).</li>
 force of the tyre on the wheel (road holding).</li>
 <li>Closed forms with <i>D(s) = M s^2 k(s) + (M s^2 + k(s))(m_u s^2 + kt + ct s)</i>:
 <i>X/R = k(s)(kt + ct s)/D</i>, travel<i>/R = -M s^2 (kt + ct s)/D</i>,
-<i>F_tyre/R = (kt + ct s)(1 - W/R)</i> (<code>python/mountfmi/twomass.py</code>).</li>
+<i>F_tyre/R = (kt + ct s)(1 - W/R)</i> (<code>python/mountfmi/vehicle/twomass.py</code>).</li>
 <li>Static load (set <code>g</code> = 9.81): k(0) = K: the travel settles at -M g / K; the tyre deflects by (M + m_u) g / kt.</li>
 </ul>
 <p>Default wheel and tyre: <i>m_u</i> = 40 kg, <i>kt</i> = 200 kN/m, <i>ct</i> = 50 N s/m, typical

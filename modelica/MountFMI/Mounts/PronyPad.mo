@@ -38,7 +38,7 @@ Maxwell model: the long-term spring <i>k_inf</i> beside three Maxwell branches
 <pre>    k(s) = k_pad [ g_inf + sum_i g_i tau_i s / (1 + tau_i s) ],     i = 1..3,
     storage k'(w) = Re k(j w),  loss k''(w) = Im k(j w),  loss factor eta = k''/k'.</pre>
 <p><b>Choice of the defaults.</b> The coefficients were fitted with
-<code>scipy.optimize.least_squares</code> (<code>mountfmi.rig.fit_prony</code>) to a
+<code>scipy.optimize.least_squares</code> (<code>mountfmi.rig.hammer.fit_prony</code>) to a
 <b>constant loss factor eta = 0.61 over 10 to 100 Hz</b> (61 log-spaced points, residual
 <i>ln(eta(f)/0.61)</i>), with the storage stiffness anchored to <i>k_pad</i> at the geometric
 centre of the band, <i>f_ref = sqrt(10 x 100) = 31.62 Hz</i>, and then rounded to four digits.

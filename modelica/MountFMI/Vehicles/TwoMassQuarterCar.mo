@@ -37,7 +37,7 @@ mount's dynamic stiffness <i>k(s)</i> (the mount's force depends only on <i>x - 
     m_u s^2 W =  k(s) (X - W) - (kt + ct s) (W - R).</pre>
 <p>Outputs of interest: <code>travel</code> = <i>x - w</i> (suspension working space),
 <code>f_tyre</code> = <i>(kt + ct s)(R - W)</i> (dynamic tyre load, road holding) and the body
-acceleration (ride comfort). The closed forms are in <code>python/mountfmi/twomass.py</code>.</p>
+acceleration (ride comfort). The closed forms are in <code>python/mountfmi/vehicle/twomass.py</code>.</p>
 <p>Gravity: <code>g</code> = 0 by default (the article's convention, displacements from the
 static equilibrium). With <code>g</code> = 9.81 the weights <i>-M g</i> on the body and
 <i>-m_u g</i> on the wheel are applied at time 0 from the unloaded position: the travel then

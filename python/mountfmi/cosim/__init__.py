@@ -1,4 +1,5 @@
-"""Co-simulation of MountFMI FMUs: assemblies, a Jacobi / Gauss-Seidel master, SSP files.
+"""Co-simulation of MountFMI FMUs: assemblies, a Jacobi / Gauss-Seidel master, SSP files,
+container FMUs (fmpy's: an assembly as one FMU for importers without a master).
 
     from mountfmi.cosim import quarter_car, Master
     from mountfmi.excitation import Sine
@@ -19,6 +20,8 @@ _EXPORTS = {
     **dict.fromkeys(("CosimError", "Master", "Result", "Stats", "benchmark_overhead",
                      "simulate"), "master"),
     **dict.fromkeys(("parameter_set", "read_ssp", "write_ssp"), "ssp"),
+    **dict.fromkeys(("ContainerError", "build_container", "quarter_car_container"),
+                    "container"),
 }
 
 __all__ = list(_EXPORTS)

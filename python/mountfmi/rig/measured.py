@@ -1,7 +1,7 @@
 """Measured transmissibilities in and out: CSV and Universal File Format dataset 58.
 
 Both readers return an `estimate.FRF` (complex response, optional coherence, s_real),
-the type every estimator of the project returns, so `mountfmi.fit` takes a file and a
+the type every estimator of the project returns, so `mountfmi.rig.fit` takes a file and a
 virtual test alike.
 
 CSV (`read_csv`, `write_csv`)
@@ -39,9 +39,9 @@ from typing import Mapping, Optional
 
 import numpy as np
 
-from .atomic import atomic_path
-from .closedform import magnitude_phase
-from .estimate import FRF
+from ..atomic import atomic_path
+from ..closedform import magnitude_phase
+from ..estimate import FRF
 
 __all__ = ["MissingDependency", "read_csv", "write_csv", "read_uff", "write_uff", "read",
            "unwrapped_phase_deg"]

@@ -3,7 +3,7 @@
 `python -m mountfmi build` runs the exporter (mountfmi.export.package: FMI 2 and 3, every
 platform, fmus/manifest.json -- the catalogue of mounts) and, when it builds into the
 checked-in fmus/, regenerates the regression references of the FMUs it built
-(mountfmi.regression: tests/regression/references/, and the reference transmissibility
+(mountfmi.tools.regression: tests/regression/references/, and the reference transmissibility
 curves of their mounts), so that adding a mount is: write the .mo classes, run this.
 The exporter itself knows nothing of the harness; this verb orchestrates the two.
 """
@@ -15,17 +15,17 @@ __all__ = ["register_cli"]
 
 
 def _usage():
-    from .cli import UsageError
+    from ..cli import UsageError
     return UsageError
 
 
 def _failed():
-    from .cli import ComputationError
+    from ..cli import ComputationError
     return ComputationError
 
 
 def register_cli(sub):
-    from .cli import VERBS
+    from ..cli import VERBS
     p = sub.add_parser("build", help=VERBS["build"].help,
                        description="Regenerate the FMUs in fmus/ (FMI 2) and fmus/fmi3/ (FMI 3) from "
                                    "modelica/MountFMI (pymoca -> index reduction -> CasADi C -> zig cc for "
@@ -70,15 +70,15 @@ def register_cli(sub):
 
 
 def _mount_list() -> str:
-    from . import mounts
+    from .. import mounts
     return mounts.help_list()
 
 
 def _cmd_build(args) -> int:
     from pathlib import Path
 
-    from . import data
-    from .export import package
+    from .. import data
+    from ..export import package
 
     library = Path(args.library) if args.library else package.DEFAULT_LIBRARY
     out = Path(args.out) if args.out else (package.DEFAULT_OUT if args.check
@@ -90,7 +90,7 @@ def _cmd_build(args) -> int:
             args.fmi if args.fmi is not None else ("2" if args.tool == "omc" else "2,3"))
     except ValueError as exc:
         raise _usage()(f"build: --fmi: {exc}") from None
-    from .export import toolchain
+    from ..export import toolchain
     try:
         platforms = toolchain.parse_platforms(args.platforms)
     except ValueError as exc:
@@ -98,7 +98,7 @@ def _cmd_build(args) -> int:
     if args.tool == "omc" and versions != (2,):
         raise _usage()("build: --tool omc exports FMI 2 only; drop --fmi or use --fmi 2")
     if args.tool == "omc":
-        from .export import omc
+        from ..export import omc
         return omc.build_with_omc(library, out, args.models)
     if args.check:
         _check_archives(out, args.models, versions)
@@ -111,7 +111,7 @@ def _cmd_build(args) -> int:
         print("FMUs are fresh" if not problems else f"stale: {len(problems)} problem(s), each with the command that fixes it")
         return 1 if problems else 0
     if args.list:
-        from .export import frontend
+        from ..export import frontend
         tree = frontend.load_library(library)
         try:
             cat = package.read_catalogue(tree)
@@ -123,7 +123,7 @@ def _cmd_build(args) -> int:
             print(f"{n.rsplit('.', 1)[-1]:28s} {what:28s} {n}")
         return 0
 
-    from .cli import check_out_dir
+    from ..cli import check_out_dir
     check_out_dir(out, "build")
 
     def report(res):
@@ -162,8 +162,8 @@ def _check_archives(out, models, versions) -> None:
     is bad input, not a stale build: one line naming it, exit 2 (fmu.FMUError)."""
     from pathlib import Path
 
-    from . import fmu
-    from .export import package
+    from .. import fmu
+    from ..export import package
     for v in versions:
         folder = Path(out) / package.FMI3_SUBDIR if v == 3 else Path(out)
         paths = ([folder / f"{m.rsplit('.', 1)[-1]}.fmu" for m in models] if models

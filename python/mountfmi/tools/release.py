@@ -28,8 +28,8 @@ import sys
 import tempfile
 from pathlib import Path
 
-from . import __version__, data
-from .atomic import write_zip
+from .. import __version__, data
+from ..atomic import write_zip
 
 __all__ = ["ReleaseError", "source_date_epoch", "build_dists", "fmu_bundle",
            "modelica_bundle", "write_sums", "release", "register_cli"]
@@ -180,9 +180,9 @@ Binaries (the platform folders of each FMU's `binaries/`):
 
 def fmu_bundle(out: Path, epoch: int) -> Path:
     """``mountfmi-<version>-fmus.zip``: the FMUs, manifest, SSP files, README, LICENSE."""
-    from . import mounts
-    from .cosim.assembly import quarter_car
-    from .cosim.ssp import write_ssp
+    from .. import mounts
+    from ..cosim.assembly import quarter_car
+    from ..cosim.ssp import write_ssp
     fmus = data.fmu_dir()
     manifest = json.loads((fmus / "manifest.json").read_text())
     top = f"mountfmi-{__version__}-fmus/"
@@ -249,7 +249,7 @@ def release(out: Path, log=print) -> list[Path]:
 
 
 def register_cli(sub):
-    from .cli import VERBS
+    from ..cli import VERBS
     p = sub.add_parser("release", help=VERBS["release"].help,
                        description="From a checkout, write everything a release publishes "
                                    "into a new or empty folder: the wheel and the sdist "
@@ -267,7 +267,7 @@ def register_cli(sub):
 
 
 def _cmd(args) -> int:
-    from .cli import ComputationError, UsageError, check_out_dir
+    from ..cli import ComputationError, UsageError, check_out_dir
     out = check_out_dir(args.out, "release")
     if out.exists() and out.is_dir() and any(out.iterdir()):
         raise UsageError(f"release: --out {out} is not empty: give a new or empty folder")

@@ -30,7 +30,8 @@ import time
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
-from . import fmu, regression
+from .. import fmu
+from . import regression
 
 __all__ = ["Case", "Outcome", "find_fmus", "prepare", "run", "junit", "write_junit",
            "register_cli", "RegressInputError"]
@@ -190,7 +191,7 @@ def junit(outcomes: list[Outcome], suite: str = "mountfmi regress") -> ET.Elemen
 
 def write_junit(path: Path, outcomes: list[Outcome]) -> Path:
     """The JUnit report, complete or not at all (temporary file, then os.replace)."""
-    from .atomic import atomic_path
+    from ..atomic import atomic_path
     with atomic_path(path, mkdir=True) as tmp:
         junit(outcomes).write(tmp, encoding="utf-8", xml_declaration=True)
     return Path(path)
@@ -218,7 +219,7 @@ def _writable(target: Path, what: str, folder: bool) -> None:
 
 
 def register_cli(sub):
-    from .cli import VERBS
+    from ..cli import VERBS
     p = sub.add_parser("regress", help=VERBS["regress"].help,
                        description="Simulate every .fmu under FMU_DIR (subfolders included) "
                                    "with fmpy on the inputs and options of its reference "
@@ -245,7 +246,7 @@ def register_cli(sub):
 
 
 def _cmd(args) -> int:
-    from .cli import UsageError
+    from ..cli import UsageError
 
     junit_path = Path(args.junit) if args.junit else None
     plot_dir = (Path(args.plots) if args.plots else

@@ -38,9 +38,9 @@ from typing import Mapping
 
 import numpy as np
 
-from . import closedform as cf
-from . import mounts
-from . import parameters
+from .. import closedform as cf
+from .. import mounts
+from .. import parameters
 
 __all__ = ["two_mass_mounts", "fmu_name", "OUTPUTS", "WHEEL_DEFAULTS", "DEFAULTS", "split_parameters",
            "responses_s", "frequency_response", "transmissibility", "mode_frequencies_hz",

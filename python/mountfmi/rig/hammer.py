@@ -50,7 +50,7 @@ a = 1/decay, makes the estimate exactly T(a + j w) instead of T(j w) (y = h * u 
 (h e^{-at}) * (u e^{-at})): every pole moves left by a, so a mode identified from the
 windowed FRF shows the damping ratio zeta + a / w_n (to first order); subtract that
 (`estimate.exponential_window_correction` does it exactly). The FRF returned records
-s_real = a, and `mountfmi.fit` evaluates its models at s = a + j w, which is the exact
+s_real = a, and `mountfmi.rig.fit` evaluates its models at s = a + j w, which is the exact
 correction for a parametric fit. At the default decay of 0.5 s, a = 2 1/s: Delta zeta =
 0.018 at the series peak (18 Hz) and 0.009 at the parallel peak (37 Hz); the windowed
 peaks read |T| = 3.49 instead of 3.88 (series) and 3.02 instead of 3.16 (parallel).
@@ -76,10 +76,10 @@ from typing import Mapping, Optional, Sequence
 
 import numpy as np
 
-from . import estimate as est
-from . import excitation as ex
-from . import mounts
-from . import parameters
+from .. import estimate as est
+from .. import excitation as ex
+from .. import mounts
+from .. import parameters
 
 __all__ = ["configs", "fmu_name", "PAD_SHAPE", "DEFAULTS", "ETA_TARGET", "BAND", "F_REF",
            "validate_params", "pad_stiffness", "loss_factor", "storage_stiffness",
@@ -295,7 +295,7 @@ def lti_response(lin, s, input_name: str, output_name: str):
 def linearized_transmissibility(config: str, freq_hz, params: Optional[Mapping] = None,
                                 fmu_dir=None, s_real: float = 0.0, lin=None):
     """A_plate / A_base of the rig FMU, linearised (directional derivatives) at s_real + j w."""
-    from . import fmu as fmu_mod
+    from .. import fmu as fmu_mod
     _check_config(config)
     if lin is None:
         path = Path(fmu_dir or default_fmu_dir()) / f"{fmu_name(config, fmu_dir)}.fmu"
@@ -376,7 +376,7 @@ class _RigDriver:
 
     def __init__(self, path: Path, params: Mapping[str, float], tolerance: float):
         from fmpy import fmi2
-        from . import fmu as fmu_mod
+        from .. import fmu as fmu_mod
         self._fmu = fmu_mod
         self.path = Path(path)
         if not self.path.is_file():
@@ -537,7 +537,7 @@ def virtual_test(config: str, params: Optional[Mapping] = None,
                  keep_records: bool = True) -> RigTestResult:
     """Simulate test.hits hammer hits on the rig FMU, add sensor noise, estimate H1."""
     from scipy import signal
-    from . import fmu as fmu_mod
+    from .. import fmu as fmu_mod
     _check_config(config)
     p = validate_params(params)
     t0 = time.perf_counter()
@@ -611,7 +611,7 @@ def plot_figure8(results: Sequence[RigTestResult], path, band=BAND) -> None:
     axc.set_xlim(band)
     axc.grid(True, alpha=0.3)
     fig.tight_layout()
-    from .atomic import atomic_path
+    from ..atomic import atomic_path
     try:
         with atomic_path(path) as tmp:
             fig.savefig(tmp, dpi=130, format=Path(path).suffix.lstrip(".") or "png")
@@ -620,7 +620,7 @@ def plot_figure8(results: Sequence[RigTestResult], path, band=BAND) -> None:
 
 
 def write_result_csv(result: RigTestResult, path) -> None:
-    """The H1 estimate in the measured-data CSV format of mountfmi.measured (frequency,
+    """The H1 estimate in the measured-data CSV format of mountfmi.rig.measured (frequency,
     magnitude, phase, coherence; s_real in the header) plus the model columns."""
     from . import measured
     extra = {"model_magnitude": np.abs(result.model),
@@ -653,7 +653,7 @@ def _parse_set(items) -> dict:
 
 def register_cli(sub) -> None:
     """`python -m mountfmi rig` (called by mountfmi.cli)."""
-    from .cli import VERBS
+    from ..cli import VERBS
     p = sub.add_parser(
         "rig", help=VERBS["rig"].help,
         description="Simulate hammer hits on the rig FMUs (RigParallel, RigSeries), add "
@@ -696,7 +696,7 @@ def register_cli(sub) -> None:
 
 
 def _cmd_rig(args) -> int:
-    from .cli import UsageError
+    from ..cli import UsageError
     from . import measured
     try:
         if args.config is None:
@@ -718,7 +718,7 @@ def _cmd_rig(args) -> int:
         raise UsageError(f"rig: {', '.join(m + '.fmu' for m in missing)} not in {fmu_dir}; "
                          f"build with `python -m mountfmi build {' '.join(missing)} --out DIR` "
                          "and pass --fmu-dir DIR")
-    from .cli import check_out_dir
+    from ..cli import check_out_dir
     out = check_out_dir(args.out if args.out else
                         Path("results") / f"rig-{time.strftime('%Y%m%d-%H%M%S')}", "rig")
     out.mkdir(parents=True, exist_ok=True)
@@ -740,7 +740,7 @@ def _cmd_rig(args) -> int:
               f"max |H1/T(a+jw) - 1| {s['max_rel_error_vs_windowed_model']:.2e}")
     if not args.no_plot:
         plot_figure8(results, out / "figure8.png")
-    from .atomic import atomic_path
+    from ..atomic import atomic_path
     with atomic_path(out / "summary.json") as tmp, open(tmp, "w") as fh:
         json.dump({"params": params, "test": asdict(test), "results": summary}, fh, indent=2)
     print(f"written to {out}")

@@ -19,7 +19,7 @@ import fmpy
 import numpy as np
 from fmpy.util import read_csv, read_ref_opt_file, validate_result, write_csv
 
-from . import data
+from .. import data
 
 __all__ = ["REFERENCE_DIR", "RTOL", "ATOL", "inputs_for", "simulate", "write_references",
            "compare", "Deviation", "Reference", "read_reference", "undriven_inputs", "deviations", "plot", "register_cli", "curves", "curve", "write_curve_references",
@@ -117,7 +117,7 @@ def simulate(fmu_path: Path, start_values: dict | None = None,
 
 
 def _atomic_csv(path: Path, data: np.ndarray) -> None:
-    from .atomic import atomic_path   # a failure names `path`, not the temporary file
+    from ..atomic import atomic_path   # a failure names `path`, not the temporary file
     with atomic_path(path) as tmp:
         write_csv(str(tmp), data)
 
@@ -140,7 +140,7 @@ def write_references(fmu_dir: Path = FMU_DIR, ref_dir: Path = REFERENCE_DIR,
         _atomic_csv(ref_dir / f"{p.stem}_ref.csv", res)
         if sig is not None:
             _atomic_csv(ref_dir / f"{p.stem}_in.csv", sig)
-        from .atomic import atomic_path
+        from ..atomic import atomic_path
         with atomic_path(ref_dir / f"{p.stem}_ref.opt") as tmp:
             Path(tmp).write_text(
                 f"StartTime, 0.0\nStopTime, {STOP}\nStepSize, {STEP}\nRelTol, 1e-10\n")
@@ -204,7 +204,7 @@ def plot(model: str, ref, res, found: list[Deviation], path: Path) -> Path:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from .atomic import atomic_path
+    from ..atomic import atomic_path
 
     found = [d for d in found if not np.isnan(d.time)]
     if not found:
@@ -237,8 +237,8 @@ def plot(model: str, ref, res, found: list[Deviation], path: Path) -> Path:
 
 
 def register_cli(sub):
-    from .cli import VERBS
-    from . import mounts
+    from ..cli import VERBS
+    from .. import mounts
     p = sub.add_parser("references", help=VERBS["references"].help,
                        description="Simulate every FMU in fmus/ and write tests/regression/"
                                    "references/<Model>_ref.csv, _in.csv, _ref.opt. Refuses to "
@@ -265,11 +265,11 @@ def register_cli(sub):
 
 
 def _cmd(args) -> int:
-    from .cli import UsageError
+    from ..cli import UsageError
 
     if not Path(args.fmu_dir).is_dir():
         raise UsageError(f"references: --fmu-dir {args.fmu_dir} is not a folder")
-    from .cli import check_out_dir
+    from ..cli import check_out_dir
     check_out_dir(args.out, "references")
     try:
         written = write_references(Path(args.fmu_dir), Path(args.out), args.overwrite,
@@ -296,7 +296,7 @@ def curves(fmu_dir: Path = FMU_DIR, only=None) -> list:
     """(mount, assembly, method, frequency grid) of every reference curve: each mount of
     the catalogue (mountfmi.mounts) with a quarter-car FMU as a monolithic multisine, then
     each with a force element as a stitched stepped sine (`only`: these mounts)."""
-    from . import mounts
+    from .. import mounts
     cat = mounts.catalogue(fmu_dir)
     pick = [m for m in cat if only is None or m.name in only]
     return ([(m.name, *MONOLITHIC_CURVE) for m in pick if m.quarter_car]
@@ -310,7 +310,7 @@ def _curve_name(mount, assembly, method) -> str:
 
 def curve(mount, assembly, method, grid, fmu_dir: Path = FMU_DIR, params=None):
     """(frequency_hz, complex T) of one reference experiment, run now."""
-    from .experiment import transmissibility
+    from ..experiment import transmissibility
 
     f = np.logspace(np.log10(grid[0]), np.log10(grid[1]), grid[2])
     res = transmissibility(mount, f, params=params, method=method, assembly=assembly,
@@ -363,7 +363,7 @@ def write_build_references(fmu_dir: Path, identifiers, log=print) -> list[Path]:
     folder: the references of every FMI 2 FMU it built (overwritten: they follow the
     model), and the reference curves of every mount whose force element or quarter car
     was among them."""
-    from . import mounts
+    from .. import mounts
     identifiers = [i for i in identifiers if (Path(fmu_dir) / f"{i}.fmu").is_file()]
     written = write_references(Path(fmu_dir), REFERENCE_DIR, overwrite=True,
                                names=identifiers) if identifiers else []

@@ -3,15 +3,15 @@
     res = fit(frf, model="typeII", fixed={"M": 0.285})      # -> FitResult
     print(res.table()); plot_fit(res, "fit.png")
 
-frf is an `estimate.FRF` (from `mountfmi.measured.read_csv` / `read_uff`, or a virtual
-test of `mountfmi.rig`). Models (`models()`):
+frf is an `estimate.FRF` (from `mountfmi.rig.measured.read_csv` / `read_uff`, or a virtual
+test of `mountfmi.rig.hammer`). Models (`models()`):
 
     every mount of the catalogue      its exact T(s), derived by the exporter from the
     (parallel, series, typeI, ...)    mount's equations (mountfmi.mounts), with the
                                       parameters its FMUs declare (M, K, C, Cd, Kd...);
                                       a mount that is not linear has none and is refused
                                       (fit its FMU's linearisation with model "fmu")
-    rig-parallel, rig-series          the rig's modules with the Prony pad (mountfmi.rig:
+    rig-parallel, rig-series          the rig's modules with the Prony pad (mountfmi.rig.hammer:
                                       M, K, k_pad and the pad's g_*, tau_*)
     fmu                               any FMU, linearised through its directional
                                       derivatives: T = output / reference per input
@@ -26,7 +26,7 @@ of its phase for one average (Bendat & Piersol: sqrt((1 - gamma^2) / (2 n_d gamm
 n_d averages; the constant is absorbed in s^2); gamma^2 is capped at 1 - 1e-6 and
 sigma^2 smoothed over 9 bins (`coherence_weights`).
 The model is evaluated at s = frf.s_real + j w, which undoes an exponential window
-exactly (the windowed estimate is T(s_real + j w), see mountfmi.rig).
+exactly (the windowed estimate is T(s_real + j w), see mountfmi.rig.hammer).
 
 Parameters are fitted in log space (they stay positive). Several starts guard against
 local minima: a grid of factors 0.2, 1, 5 on every fitted parameter around a guess from
@@ -66,10 +66,10 @@ from typing import Mapping, Optional, Sequence
 
 import numpy as np
 
-from . import mounts
-from . import parameters
-from . import rig as rig_mod
-from .estimate import FRF
+from .. import mounts
+from .. import parameters
+from . import hammer as rig_mod
+from ..estimate import FRF
 
 __all__ = ["models", "COVARIANCES", "FMUModel", "coherence_weights", "window_inflation",
            "FitResult", "fit", "model_response", "parameters_of", "default_fit", "plot_fit",
@@ -107,7 +107,7 @@ class FMUModel:
     reference: Optional[str] = "a_base"
 
     def parameters(self) -> dict:
-        from . import fmu as fmu_mod
+        from .. import fmu as fmu_mod
         lf = fmu_mod.open_fmu(self.path, need="me")
         out = {}
         for v in lf.md.modelVariables:
@@ -117,7 +117,7 @@ class FMUModel:
         return out
 
     def response(self, freq_hz, s_real: float, params: Mapping[str, float]):
-        from . import fmu as fmu_mod
+        from .. import fmu as fmu_mod
         lin = fmu_mod.linearize(self.path, dict(params))
         s = s_real + 2j * np.pi * np.asarray(freq_hz, float)
         weights = {self.input: np.ones_like(s)}
@@ -545,7 +545,7 @@ def write_fit_csv(result: FitResult, path) -> None:
             "initial_phase_deg": meas.unwrapped_phase_deg(result.initial_response)}
     if result.coherence is not None:
         cols["coherence"] = result.coherence
-    from .atomic import atomic_path
+    from ..atomic import atomic_path
     with atomic_path(path) as tmp, open(tmp, "w") as fh:
         fh.write(f"# model: {result.model}\n# s_real: {result.s_real!r}\n")
         fh.write(",".join(cols) + "\n")
@@ -576,7 +576,7 @@ def plot_fit(result: FitResult, path, title: Optional[str] = None) -> None:
     a2.set_xlabel("Frequency [Hz]")
     a2.grid(True, alpha=0.3)
     fig.tight_layout()
-    from .atomic import atomic_path
+    from ..atomic import atomic_path
     try:
         with atomic_path(path) as tmp:
             fig.savefig(tmp, dpi=130, format=Path(path).suffix.lstrip(".") or "png")
@@ -605,7 +605,7 @@ def _assignments(text_items, what) -> dict:
 
 def register_cli(sub) -> None:
     """`python -m mountfmi fit` (called by mountfmi.cli)."""
-    from .cli import VERBS
+    from ..cli import VERBS
     if "fit" in getattr(sub, "choices", {}):
         return
     p = sub.add_parser(
@@ -671,7 +671,7 @@ def _input_warnings(path) -> int:
 
 
 def _cmd_fit(args) -> int:
-    from .cli import UsageError
+    from ..cli import UsageError
     from . import measured as meas
     try:
         if args.mount not in models():
@@ -699,7 +699,7 @@ def _cmd_fit(args) -> int:
         frf = meas.read(path, **kw)
         if args.covariance not in COVARIANCES:
             raise ValueError(f"--covariance must be one of {', '.join(COVARIANCES)}")
-        from .cli import check_out_dir
+        from ..cli import check_out_dir
         out = check_out_dir(args.out if args.out else
                             Path("results") / f"fit-{time.strftime('%Y%m%d-%H%M%S')}", "fit")
         res = fit(frf, args.mount, names, fixed, init, tuple(args.band), args.weighting,
@@ -713,7 +713,7 @@ def _cmd_fit(args) -> int:
               "the fit inherits their error", file=sys.stderr)
     out.mkdir(parents=True, exist_ok=True)
     print(res.table())
-    from .atomic import atomic_path
+    from ..atomic import atomic_path
     with atomic_path(out / "fit.json") as tmp, open(tmp, "w") as fh:
         json.dump({"measured": str(path), "measured_flagged_points": flagged,
                    **res.to_dict()}, fh, indent=2)

@@ -205,7 +205,7 @@ def closed_form_frf(mount: str, **params) -> FRF:
             last["key"] = key
             last["r"] = twomass.responses_s(mount, 2j * np.pi * f, **params)
         return last["r"][output]
-    frf.method = "closed form (mountfmi.twomass)"
+    frf.method = "closed form (mountfmi.vehicle.twomass)"
     return frf
 
 
@@ -343,9 +343,9 @@ def simulate_road(fmu_path, road, params: Optional[Mapping[str, float]] = None,
     Returns (t, {output: array}, window) with window = (settle, settle + periods P),
     P the road period; the record is sampled every `step` from 0.
     """
-    from .cosim.assembly import (Assembly, AssemblyError, Component, Connection,
-                                 ExternalInput, SOURCE_ENVELOPE, base_source)
-    from .cosim.master import Master
+    from ..cosim.assembly import (Assembly, AssemblyError, Component, Connection,
+                                  ExternalInput, SOURCE_ENVELOPE, base_source)
+    from ..cosim.master import Master
 
     period = road.period
     stop = settle + periods * period

@@ -7,15 +7,15 @@ Grid: the parallel mount over C, type II over C x Kd, and the pure series mount 
 (type II's Kd -> 0 limit) for reference, all on the two-mass quarter car (body M on the
 mount, wheel m_u on the tyre kt, ct) driven by an ISO 8608 road of the given class at
 the given speed. Per design point (exact, frequency-domain: sigma^2 = integral
-|H(f)|^2 G_r(f) df over the road band, `mountfmi.comfort.ride_metrics`):
+|H(f)|^2 G_r(f) df over the road band, `mountfmi.vehicle.comfort.ride_metrics`):
 
     weighted_rms_acc   ISO 2631-1 Wk-weighted RMS body acceleration a_w [m/s^2]
     static_sag         M g / k(0) [m]; empty for the series mount (no static stiffness,
-                       it creeps at creep_velocity = M g / C, `mountfmi.static`)
+                       it creeps at creep_velocity = M g / C, `mountfmi.vehicle.static`)
     rms_travel         RMS suspension travel (body - wheel) [m]
     rms_tyre_load      RMS dynamic tyre load [N] and its ratio to (M + m_u) g
 
-H(f) comes from the closed forms of `mountfmi.twomass` (default) or from the linearised
+H(f) comes from the closed forms of `mountfmi.vehicle.twomass` (default) or from the linearised
 two-mass FMUs (--source fmu); the summary records which, and cross-checks the other one
 at the article's parameter points when the FMUs are there.
 
@@ -40,8 +40,9 @@ from typing import Mapping, Optional, Sequence
 
 import numpy as np
 
-from . import comfort, mounts, static, twomass
-from .excitation import ISO8608_GD0, ISO8608Road
+from . import comfort, static, twomass
+from .. import mounts
+from ..excitation import ISO8608_GD0, ISO8608Road
 
 __all__ = ["DEFAULT_C", "DEFAULT_KD", "ARTICLE_POINTS", "DesignPoint", "DesignStudy",
            "run_study", "pareto_front", "write_outputs", "register_cli", "COLUMNS"]
@@ -141,7 +142,7 @@ def pareto_front(x: Sequence[float], y: Sequence[float]) -> np.ndarray:
 
 
 def _fmu_frf(mount: str, fmu_dir: Path, params: Mapping[str, float]):
-    from . import fmu
+    from .. import fmu
     path = fmu_dir / f"{twomass.fmu_name(mount)}.fmu"
     return comfort.frf_from_linearization(fmu.linearize(path, dict(params)))
 
@@ -168,7 +169,7 @@ def run_study(road_class: str = "C", speed: float = 20.0, C_values: Sequence[flo
     base = {"M": float(M), "K": float(K), "m_u": float(m_u), "kt": float(kt),
             "ct": float(ct), "g": float(g)}
     if fmu_dir is None:
-        from .experiment import default_fmu_dir
+        from ..experiment import default_fmu_dir
         fmu_dir = default_fmu_dir()
     fmu_dir = Path(fmu_dir)
     grid = [("parallel", c, None) for c in C_values]
@@ -414,7 +415,7 @@ def summary_markdown(study: DesignStudy, f: Optional[Mapping] = None) -> str:
              f"(0.011–2.83 cycles/m).")
     L.append(f"- Car: M = {b['M']:g} kg, K = {b['K']:g} N/m, m_u = {b['m_u']:g} kg, "
              f"kt = {b['kt']:g} N/m, ct = {b['ct']:g} N s/m, g = {b['g']:g} m/s².")
-    src = ("closed forms of mountfmi.twomass" if study.source == "closed-form"
+    src = ("closed forms of mountfmi.vehicle.twomass" if study.source == "closed-form"
            else "linearised two-mass FMUs (directional derivatives)")
     L.append(f"- Metrics: exact frequency-domain RMS, sigma² = ∫ |H(f)|² G_r(f) df, with H from "
              f"the {src}; a_w weighted with ISO 2631-1 Wk.")
@@ -522,7 +523,7 @@ def plot(study: DesignStudy, path) -> Path:
     fig.tight_layout()
     buf = io.BytesIO()
     fig.savefig(buf, format="png")
-    from .report import atomic_write_bytes
+    from ..report import atomic_write_bytes
     return atomic_write_bytes(path, buf.getvalue())
 
 
@@ -536,7 +537,7 @@ def study_json(study: DesignStudy, f: Optional[Mapping] = None) -> dict:
 
 def write_outputs(study: DesignStudy, out_dir, plots: bool = True,
                   f: Optional[Mapping] = None) -> dict:
-    from .report import atomic_write_bytes
+    from ..report import atomic_write_bytes
     f = f if f is not None else findings(study)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -559,7 +560,7 @@ _EPILOG = """examples:
 
 
 def register_cli(subparsers) -> None:
-    from .cli import VERBS
+    from ..cli import VERBS
     p = subparsers.add_parser(
         "design", help=VERBS["design"].help,
         description="Grid over C (parallel, series) and C x Kd (type II) on the two-mass "
@@ -599,7 +600,7 @@ def register_cli(subparsers) -> None:
 
 
 def _number(name, text, positive=True, allow_zero=False):
-    from .cli import UsageError
+    from ..cli import UsageError
     try:
         v = float(text)
     except (TypeError, ValueError):
@@ -610,8 +611,8 @@ def _number(name, text, positive=True, allow_zero=False):
 
 
 def _values(name, text, default):
-    from .cli import UsageError
-    from .sweep import parse_values
+    from ..cli import UsageError
+    from ..sweep import parse_values
     if text is None:
         return list(default)
     try:
@@ -633,7 +634,7 @@ def _new_out_dir() -> Path:
 
 
 def _cmd_design(args) -> int:
-    from .cli import UsageError
+    from ..cli import UsageError
     rc = str(args.road_class).upper()
     if rc not in ISO8608_GD0:
         raise UsageError(f"design: --road-class must be one of {', '.join(ISO8608_GD0)}, "
@@ -647,7 +648,7 @@ def _cmd_design(args) -> int:
         raise UsageError(f"design: --source must be closed-form or fmu, got {args.source!r}")
     fmu_dir = Path(args.fmu_dir) if args.fmu_dir else None
     if args.source == "fmu":
-        from .experiment import default_fmu_dir
+        from ..experiment import default_fmu_dir
         d = fmu_dir or default_fmu_dir()
         need = dict.fromkeys(twomass.fmu_name(m) for m, _, _ in ARTICLE_POINTS)
         missing = [n for n in need if not (d / f"{n}.fmu").is_file()]
@@ -655,7 +656,7 @@ def _cmd_design(args) -> int:
             raise UsageError(f"design: --source fmu needs {', '.join(m + '.fmu' for m in missing)} "
                              f"in {d}; build them with python -m mountfmi build "
                              f"{' '.join(missing)} --out DIR and pass --fmu-dir DIR")
-    from .cli import check_out_dir
+    from ..cli import check_out_dir
     out = check_out_dir(args.out if args.out else _new_out_dir(), "design")
     if out.exists() and any(out.iterdir()):
         raise UsageError(f"design: --out {out} exists and is not an empty folder")

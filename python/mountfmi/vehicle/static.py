@@ -23,7 +23,7 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass, replace
 from typing import Optional
 
-from . import mounts, parameters
+from .. import mounts, parameters
 
 __all__ = ["StaticResponse", "static_response"]
 

@@ -5,7 +5,7 @@
         ReadMe.md
 
 (rules: modelica/fmi-cross-check, FMI-CROSS-CHECK-RULES.md, version 4.1, sections 9.1.4
-and 9.1.5).  The reference data are the regression references of `mountfmi.regression`
+and 9.1.5).  The reference data are the regression references of `mountfmi.tools.regression`
 (tests/regression/references/, made with fmpy.simulate_fmu, Co-Simulation, rtol 1e-10);
 the same FMU and references go into cs/ and me/, since every MountFMI FMU has both
 interfaces.  With `--fmi 3` the FMI 3 variants (fmus/fmi3/) are written to
@@ -24,7 +24,8 @@ from pathlib import Path
 
 import fmpy
 
-from . import __version__, data, regression
+from .. import __version__, data
+from . import regression
 
 __all__ = ["TOOL_NAME", "tool_version", "export_crosscheck", "validate", "register_cli",
            "CrossCheckExport"]
@@ -133,7 +134,7 @@ def validate(root) -> list[str]:
 
 
 def register_cli(sub):
-    from .cli import VERBS
+    from ..cli import VERBS
     p = sub.add_parser("export-crosscheck",
                        help=VERBS["export-crosscheck"].help,
                        description="Write DIR/fmus/2.0/<cs|me>/linux64/MountFMI/<version>/<Model>/ "
@@ -152,8 +153,8 @@ def register_cli(sub):
 def _cmd(args) -> int:
     import sys
 
-    from .cli import UsageError
-    from .export.package import parse_fmi_versions
+    from ..cli import UsageError
+    from ..export.package import parse_fmi_versions
 
     try:
         versions = parse_fmi_versions(args.fmi)
@@ -167,7 +168,7 @@ def _cmd(args) -> int:
     if 3 in versions and not (fmu_dir / "fmi3").is_dir():
         raise UsageError(f"export-crosscheck: --fmi 3 needs {fmu_dir / 'fmi3'} (build it with "
                          "`python -m mountfmi build --fmi 3`)")
-    from .cli import check_out_dir
+    from ..cli import check_out_dir
     check_out_dir(args.dir, "export-crosscheck", "DIR")
     res = export_crosscheck(args.dir, fmu_dir, ref_dir, versions, args.models or None)
     for k, why in res.skipped.items():

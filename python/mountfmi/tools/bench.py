@@ -80,7 +80,7 @@ from typing import Callable, Optional
 
 import numpy as np
 
-from . import data
+from .. import data
 
 __all__ = ["SECTIONS", "GOALS", "run_bench", "naive_point", "naive_curve", "register_cli",
            "format_table", "main"]
@@ -138,7 +138,7 @@ POINTS, QUICK_POINTS = 200, 10     # the curve's points (--quick: QUICK_POINTS)
 
 def _sizes(quick: bool) -> dict:
     if quick:
-        from . import mounts
+        from .. import mounts
         m = mounts.get(MOUNT)   # the benchmarked mount's force element and quarter car
         return {"points": QUICK_POINTS, "naive_points": 5, "master_steps": 1000,
                 "master_repeats": 1, "fmu_steps": 2000, "sweep": "quick", "startup_sweep": False,
@@ -226,7 +226,7 @@ def _instrument_master():
     """Record every piece the master steps (Master.run or Master.advance): end time,
     step, communication steps, the stepping loop's wall time, the base frequency, and
     each FMU's internal steps so far in the run (mf_stats; zeroed by fmi2Reset)."""
-    from .cosim import master as master_mod
+    from ..cosim import master as master_mod
     runs = []
     orig = master_mod.Master._segment
 
@@ -310,8 +310,8 @@ def _diagnose_runs(runs, wall_s) -> dict:
 
 
 def bench_curve(fmu_dir: Path, sizes: dict, repeat: int, log: Callable) -> dict:
-    from . import experiment as E
-    from . import mounts
+    from .. import experiment as E
+    from .. import mounts
     freqs = np.geomspace(F_MIN, F_MAX, sizes["points"])
     nf = np.geomspace(F_MIN, F_MAX, sizes["naive_points"])
     m = mounts.get(MOUNT, fmu_dir)
@@ -415,7 +415,7 @@ def bench_curve(fmu_dir: Path, sizes: dict, repeat: int, log: Callable) -> dict:
 # ----------------------------------------------------------------- 2. the master
 
 def bench_master(fmu_dir: Path, sizes: dict, repeat: int, log: Callable) -> dict:
-    from .cosim.master import benchmark_overhead
+    from ..cosim.master import benchmark_overhead
     runs = []
     keep = ("ratio", "per_step_master_us", "per_step_bare_us", "fmi_calls_per_step_master",
             "fmi_calls_per_step_bare", "ratio_to_raw_ctypes")
@@ -488,7 +488,7 @@ def _fmu_loop(inst, lf, n: int, h: float, f: float, do_step: bool, amplitude=1e-
 
 
 def _fresh_instance(lf, tolerance):
-    from . import fmu as fmu_mod
+    from .. import fmu as fmu_mod
     inst = fmu_mod.instantiate(lf, "cs", "bench")
     inst.setupExperiment(tolerance=tolerance, startTime=0.0)
     inst.enterInitializationMode()
@@ -516,9 +516,9 @@ def _per_call(fn, min_s=0.2):
 
 
 def bench_fmu(fmu_dir: Path, sizes: dict, repeat: int, log: Callable) -> dict:
-    from . import experiment as E
-    from . import fmu as fmu_mod
-    from . import mounts
+    from .. import experiment as E
+    from .. import fmu as fmu_mod
+    from .. import mounts
     m = mounts.get(MOUNT, fmu_dir)
     path = fmu_dir / f"{m.fmu('quarterCar')}.fmu"
     lf = fmu_mod.open_fmu(path, "cs")
@@ -573,7 +573,7 @@ def bench_fmu(fmu_dir: Path, sizes: dict, repeat: int, log: Callable) -> dict:
 # ------------------------------------------------------------------- 4. the sweep
 
 def _sweep_tasks(kind: str):
-    from . import sweep as sw
+    from .. import sweep as sw
     if kind == "quick":
         return sw.SweepSpec(mounts=["parallel", "series"], varied={"C": [400.0, 2000.0]},
                             freq="0.1:100:20:log").tasks(), "2 mounts x C=400,2000, 20 points"
@@ -624,8 +624,8 @@ def _parallel_ceiling(scale: float = 1.0, repeat: int = 2) -> dict:
 
 
 def bench_sweep(fmu_dir: Path, sizes: dict, repeat: int, log: Callable) -> dict:
-    from . import experiment as E  # noqa: F401 - imported before timing, like the CLI
-    from . import sweep as sw
+    from .. import experiment as E  # noqa: F401 - imported before timing, like the CLI
+    from .. import sweep as sw
     tasks, what = _sweep_tasks(sizes["sweep"])
     # the summary's imports (scipy.optimize) are paid once per process; warm them so the
     # first timed sweep (1 worker) does not carry them and flatter the ratio
@@ -701,7 +701,7 @@ def bench_sweep(fmu_dir: Path, sizes: dict, repeat: int, log: Callable) -> dict:
 # ---------------------------------------------------------------- 5. the exporter
 
 def bench_exporter(fmu_dir: Path, sizes: dict, repeat: int, log: Callable) -> dict:
-    from .export import package
+    from ..export import package
     names = sizes["exporter_models"]
     runs = []
     for k in range(repeat):
@@ -727,7 +727,7 @@ def bench_exporter(fmu_dir: Path, sizes: dict, repeat: int, log: Callable) -> di
 def _startup_commands(fmu_dir: Path, tmp: Path, sweep: bool) -> dict:
     """name -> (argv of a fresh interpreter, the output folder a run needs empty or None).
     The curve is the curve section's stitched multisine, flag for flag."""
-    from . import cli
+    from .. import cli
     exe = [sys.executable, "-m", "mountfmi"]
     cmds = {"python_pass": ([sys.executable, "-c", "pass"], None),
             "help": ([*exe, "--help"], None)}
@@ -836,7 +836,7 @@ def run_bench(quick: bool = False, repeat: Optional[int] = None, out=None,
               sections: Optional[list] = None, fmu_dir=None,
               log: Optional[Callable] = None) -> dict:
     """Run the benchmark; returns the report (also written as JSON to `out` if given)."""
-    from .experiment import default_fmu_dir
+    from ..experiment import default_fmu_dir
     if repeat is None:
         repeat = 1 if quick else 3
     if int(repeat) != repeat or repeat < 1:
@@ -1004,7 +1004,7 @@ def _default_out() -> Path:
 
 
 def register_cli(subparsers) -> None:
-    from .cli import VERBS
+    from ..cli import VERBS
     p = subparsers.add_parser(
         "bench", help=VERBS["bench"].help,
         description="Measure, in one run: a 200-point stitched transmissibility curve "
@@ -1028,7 +1028,7 @@ def register_cli(subparsers) -> None:
 
 
 def _cmd_bench(args) -> int:
-    from .cli import UsageError
+    from ..cli import UsageError
     if args.repeat is not None and args.repeat < 1:
         raise UsageError(f"bench: --repeat must be >= 1, got {args.repeat}")
     sections = None
@@ -1061,5 +1061,5 @@ def _cmd_bench(args) -> int:
 
 def main(argv=None) -> int:
     """`python benchmarks/run_bench.py ...` = `python -m mountfmi bench ...`."""
-    from . import cli
+    from .. import cli
     return cli.main(["bench", *(sys.argv[1:] if argv is None else list(argv))])

@@ -33,8 +33,8 @@ from typing import Mapping, Sequence
 import attrs
 import fmpy
 
-from . import data, mounts
-from .atomic import write_zip
+from .. import data, mounts
+from ..atomic import write_zip
 
 __all__ = ["ContainerError", "QUARTER_CAR_CONNECTIONS", "QUARTER_CAR_OUTPUTS",
            "build_container", "quarter_car_container", "reference_loop", "container_available"]
@@ -184,7 +184,7 @@ def build_container(out_path: str | os.PathLike, components: Mapping[str, str | 
     md = ModelDescription(
         fmiVersion=f"{fmi_version}.0", modelName=model_name, instantiationToken=token,
         description=description or f"Container of {', '.join(components)} (fixed step {step:g} s)",
-        generationTool=f"MountFMI container.py with fmpy {fmpy.__version__} container_fmu",
+        generationTool=f"MountFMI mountfmi.cosim.container with fmpy {fmpy.__version__} container_fmu",
         variableNamingConvention="structured",
         unitDefinitions=[units[k] for k in sorted(units)],
         defaultExperiment=DefaultExperiment(startTime="0", stopTime=repr(float(stop_time)),
