@@ -16,8 +16,8 @@ import importlib
 _EXPORTS = {
     **dict.fromkeys(("Assembly", "AssemblyError", "Component", "Connection",
                      "ExternalInput", "quarter_car"), "assembly"),
-    **dict.fromkeys(("CosimError", "Master", "Result", "Stats", "benchmark_overhead",
-                     "simulate"), "master"),
+    **dict.fromkeys(("CosimError", "Master", "Result", "Stats", "simulate"), "master"),
+    "benchmark_overhead": "overhead",
     **dict.fromkeys(("parameter_set", "read_ssp", "write_ssp"), "ssp"),
 }
 

@@ -57,26 +57,10 @@ point.
 Any failing FMI call raises `CosimError` naming the component, the call, the time and
 the FMU's last log message.
 
-Where the time goes: a communication step of the stitched quarter car is 14-18 FMI calls
-and a few dozen float copies.  Through ctypes from Python that is ~25 us a step, the
-FMUs' own work ~2 us; so fixed-step runs are handed to a compiled loop
-(mountfmi.cosim.kernel, kernel.c): `_step_program` translates `_macro` once into a list
-of operations (the same calls in the same order, the same float expressions), which the
-loop runs for whole runs, ~1 us a step of overhead.  Results are bitwise those of the
-Python loop (tests/cosim/test_cosim_kernel.py), which stays the fallback: no C compiler,
-variable steps, or ``kernel="python"``.  FMI 3 units run in it through their raw fmi3
-functions (the calls the adapter's fmi2-style shims make).
-
 FMUs that hold their inputs over a step (FMI 3 CS, or FMI 2 without input derivatives)
-cannot be given the extrapolations above; with extrapolation 1 or "max" the master holds
-their connection inputs at step means instead: (y(t_k) + y(t_k+1)) / 2 for sources that
-stepped before them, y_k + (y_k - y_k-1) / 2 for later ones (two points, not the source's
-output derivative, which an FMU that holds its own inputs reports without their rates).
-External signals into such FMUs are held at the mean of their cubic Taylor polynomial
-over the step (derivatives captured at the communication point).  The FMI 3 quarter car
-then couples at second order (measured at 10 Hz for h = 2, 1, 0.5 ms: 5.5e-3, 1.4e-3,
-3.4e-4, stitched and stitched-external alike, against 6.6e-2, 3.3e-2, 1.6e-2 with the
-zero-order hold of extrapolation 0).
+cannot be given the extrapolations above; they get step means instead
+(mountfmi.cosim.units, where the inputs are shaped).  Fixed-step runs go to a compiled
+loop that makes the same calls with the same arithmetic (mountfmi.cosim.program).
 
 `advance(stop)` continues the run in progress (no reset, no re-initialization): an
 experiment that needs a longer record extends it instead of re-running from t = 0.
@@ -92,29 +76,14 @@ from typing import Mapping, Sequence
 import numpy as np
 from fmpy import fmi2
 
-from ..fmu import FMUError, Logger, instantiate, set_parameters
+from ..fmu import FMUError, set_parameters
 from .assembly import Assembly, AssemblyError, _split
+from .errors import CosimError, CosimInputError
+from .program import _CompiledLoop, _kernel_entries
+from .units import (_Group, _Interp, _Pre, _Unit, _get_rod_only, _set_rid_only, _uint_array,
+                    _view)
 
-__all__ = ["Master", "Result", "Stats", "CosimError", "CosimInputError", "benchmark_overhead",
-           "simulate"]
-
-class CosimError(RuntimeError):
-    """An FMI call failed during co-simulation."""
-
-    def __init__(self, component: str, call: str, time: float, message: str, status=None):
-        self.component, self.call, self.time, self.fmu_message = component, call, time, message
-        self.status = status
-        st = f" with status {status}" if status is not None else ""
-        super().__init__(f"{component}: {call} failed{st} at t = {time:.17g}: {message}")
-
-    def __reduce__(self):   # picklable: a sweep's pool and Dask workers send it back
-        return (type(self), (self.component, self.call, self.time, self.fmu_message,
-                             self.status))
-
-
-class CosimInputError(CosimError, FMUError):
-    """An FMU that cannot be instantiated, or a parameter it refuses, before the first
-    step: the input is at fault, as for the direct engine's FMUError (CLI: exit 2)."""
+__all__ = ["Master", "Result", "Stats", "CosimError", "CosimInputError", "simulate"]
 
 
 @dataclass
@@ -138,295 +107,6 @@ class Result:
         return self.values[name]
 
 
-# ------------------------------------------------------------------------ internals
-
-def _uint_array(values):
-    return (ctypes.c_uint * max(1, len(values)))(*values)
-
-
-def _view(buf, offset: int, n: int):
-    """A ctypes double array sharing memory with buf[offset:offset+n]."""
-    return (ctypes.c_double * max(1, n)).from_buffer(buf, offset * 8) if n else None
-
-
-class _Unit:
-    """One FMU instance with its preallocated buffers."""
-
-    def __init__(self, master: "Master", name: str):
-        self.master, self.name = master, name
-        a = master.assembly
-        self.loaded = a.fmu(name)
-        self.info = a.info(name)
-        self.logger = Logger()
-        self.seen = 0
-        try:
-            self.inst = instantiate(self.loaded, "cs", name, self.logger)
-        except FMUError as exc:
-            raise CosimInputError(name, "fmi2Instantiate", master.start_time,
-                                  str(exc)) from None
-        f = self.inst._functions
-        self.c = self.inst.component
-        self.f_do, self.f_set, self.f_get = f["fmi2DoStep"], f["fmi2SetReal"], f["fmi2GetReal"]
-        self.f_sid = f["fmi2SetRealInputDerivatives"]
-        self.f_god = f["fmi2GetRealOutputDerivatives"]
-        self.f_gst, self.f_sst = f["fmi2GetFMUstate"], f["fmi2SetFMUstate"]
-        self.state = fmi2.fmi2FMUstate()
-        cs = self.loaded.md.coSimulation
-        self.can_state = bool(cs.canGetAndSetFMUstate)
-        self.can_vary = bool(cs.canHandleVariableCommunicationStepSize)
-        self.max_in = self.info.max_input_derivative_order
-        self.max_out = self.info.max_output_derivative_order
-        self.outputs: list[str] = []  # coupling outputs, Y[y0:y0+n]
-        self.need_rod = False
-        self.early = self.late = self.interp = self.pre = None
-        self.extra_vr = None
-        self.extra_names: list[str] = []
-
-    def fail(self, call: str, t: float, status=None):
-        """Raise CosimError with the messages the FMU logged since the last one."""
-        msgs = self.logger.messages[self.seen:][-5:]
-        self.seen = len(self.logger.messages)
-        text = " | ".join(msgs) if msgs else self.logger.last()
-        raise CosimError(self.name, call, t, text, status)
-
-    def get(self, t: float):
-        if self.n_out:
-            st = self.f_get(self.c, self.out_vr, self.n_out, self.y)
-            if st > 1:
-                self.fail("fmi2GetReal", t, st)
-            if self.need_rod:
-                st = self.f_god(self.c, self.out_vr, self.n_out, self.rod_order, self.yd)
-                if st > 1:
-                    self.fail("fmi2GetRealOutputDerivatives", t, st)
-
-    def read_extras(self, t: float):
-        if self.extra_vr is not None:
-            st = self.f_get(self.c, self.extra_vr, len(self.extra_names), self.extra_buf)
-            if st > 1:
-                self.fail("fmi2GetReal", t, st)
-
-
-class _Group:
-    """Inputs of one unit that are set together: values (+ input derivatives).
-
-    entries: list of (vr, source, derivative_sources) where source is ("y", g) or
-    ("e", col) and derivative_sources a list of (order, ("yd", g) | ("e", col)).
-    """
-
-    def __init__(self, unit: _Unit, names, entries, vbuf, voff, rbuf, roff):
-        self.unit, self.names = unit, list(names)
-        self.n = len(entries)
-        self.vr = _uint_array([e[0] for e in entries])
-        self.vals = _view(vbuf, voff, self.n)
-        self.copy_y = [(k, src[1]) for k, (_, src, _) in enumerate(entries) if src[0] == "y"]
-        self.copy_e = [(k, src[1]) for k, (_, src, _) in enumerate(entries) if src[0] == "e"]
-        rid = [(e[0], order, dsrc) for e in entries for order, dsrc in e[2]]
-        self.nr = len(rid)
-        self.r_vr = _uint_array([r[0] for r in rid])
-        self.r_ord = (ctypes.c_int * max(1, self.nr))(*[r[1] for r in rid])
-        self.r_vals = _view(rbuf, roff, self.nr)
-        self.rcopy_y = [(k, d[1]) for k, (_, _, d) in enumerate(rid) if d[0] == "yd"]
-        self.rcopy_e = [(k, d[1]) for k, (_, _, d) in enumerate(rid) if d[0] == "e"]
-        self.rcopy_dd = [(k, d[1]) for k, (_, _, d) in enumerate(rid) if d[0] == "ydd"]
-        self.rid_y = {d[1] for _, _, d in rid if d[0] in ("yd", "ydd")}  # Y indices used
-        # where each input's value and order-1 derivative live (for interpolation)
-        self.value_index = {e[0]: k for k, e in enumerate(entries)}
-        self.d1_index = {r[0]: k for k, r in enumerate(rid) if r[1] == 1}
-        self.calls = 1 + (1 if self.nr else 0)
-
-    def set(self, ev, t: float, copy_connections: bool = True):
-        u = self.unit
-        vals, Y = self.vals, u.master._Y
-        if copy_connections:
-            for k, g in self.copy_y:
-                vals[k] = Y[g]
-        for k, col in self.copy_e:
-            vals[k] = ev[col]
-        st = u.f_set(u.c, self.vr, self.n, vals)
-        if st > 1:
-            u.fail("fmi2SetReal", t, st)
-        if self.nr and (copy_connections or self.rcopy_e):
-            r = self.r_vals
-            if copy_connections:
-                m = u.master
-                Yd, Ydp, inv_h = m._Yd, m._Ydp, m._inv_h
-                for k, g in self.rcopy_y:
-                    r[k] = Yd[g]
-                for k, g in self.rcopy_dd:
-                    r[k] = (Yd[g] - Ydp[g]) * inv_h
-            else:
-                for k, _ in self.rcopy_y + self.rcopy_dd:
-                    r[k] = 0.0
-            for k, col in self.rcopy_e:
-                r[k] = ev[col]
-            st = u.f_sid(u.c, self.r_vr, self.nr, self.r_ord, r)
-            if st > 1:
-                u.fail("fmi2SetRealInputDerivatives", t, st)
-
-
-def _set_rid_only(grp: _Group, ev, t: float):
-    """Re-set a group's input derivatives (values unchanged) from refreshed sources."""
-    u, m, r = grp.unit, grp.unit.master, grp.r_vals
-    Yd, Ydp, inv_h = m._Yd, m._Ydp, m._inv_h
-    for k, g in grp.rcopy_y:
-        r[k] = Yd[g]
-    for k, g in grp.rcopy_dd:
-        r[k] = (Yd[g] - Ydp[g]) * inv_h
-    for k, col in grp.rcopy_e:
-        r[k] = ev[col]
-    st = u.f_sid(u.c, grp.r_vr, grp.nr, grp.r_ord, r)
-    if st > 1:
-        u.fail("fmi2SetRealInputDerivatives", t, st)
-
-
-def _get_rod_only(u: _Unit, t: float):
-    st = u.f_god(u.c, u.out_vr, u.n_out, u.rod_order, u.yd)
-    if st > 1:
-        u.fail("fmi2GetRealOutputDerivatives", t, st)
-
-
-class _Interp:
-    """Gauss-Seidel re-shaping of inputs whose source stepped earlier in the macro step."""
-
-    def __init__(self, unit: _Unit, entries, group: _Group):
-        # entries: list of (vr, g, order) with order 0 (latest value), 1, 2, 3
-        self.unit, self.group = unit, group
-        # held inputs: the source's new value (o = 0), or (o = -1, an FMU that cannot
-        # interpolate its inputs) the step mean (y(t_k) + y(t_k+1)) / 2
-        held = [(vr, g, o) for vr, g, o in entries if o <= 0]
-        self.hold = [(k, g, group.value_index[vr] if o < 0 else None)
-                     for k, (vr, g, o) in enumerate(held)]
-        hold_vr = [vr for vr, g, o in held]
-        self.n_hold = len(hold_vr)
-        self.hold_vr = _uint_array(hold_vr)
-        self.hold_vals = (ctypes.c_double * max(1, self.n_hold))()
-        rid, self.lin, self.poly = [], [], []
-        for vr, g, o in entries:
-            if o <= 0:
-                continue
-            kv = group.value_index[vr]
-            if o == 1:
-                self.lin.append((len(rid), g, kv))
-                rid.append((vr, 1))
-            else:
-                kd = group.d1_index[vr]
-                self.poly.append((len(rid), g, kv, kd, o))
-                rid += [(vr, n) for n in range(1, o + 1)]
-        self.nr = len(rid)
-        self.r_vr = _uint_array([r[0] for r in rid])
-        self.r_ord = (ctypes.c_int * max(1, self.nr))(*[r[1] for r in rid])
-        self.r_vals = (ctypes.c_double * max(1, self.nr))()
-        self.calls = (1 if self.n_hold else 0) + (1 if self.nr else 0)
-
-    def apply(self, t: float, h: float):
-        u = self.unit
-        Y = u.master._Y
-        if self.n_hold:
-            hv, vals = self.hold_vals, self.group.vals
-            for k, g, kv in self.hold:
-                hv[k] = Y[g] if kv is None else 0.5 * (Y[g] + vals[kv])
-            st = u.f_set(u.c, self.hold_vr, self.n_hold, hv)
-            if st > 1:
-                u.fail("fmi2SetReal", t, st)
-        if self.nr:
-            r, vals = self.r_vals, self.group.vals
-            for k, g, kv in self.lin:
-                r[k] = (Y[g] - vals[kv]) / h
-            if self.poly:
-                Yd, d0s = u.master._Yd, self.group.r_vals
-                for k, g, kv, kd, o in self.poly:
-                    y0, d0 = vals[kv], d0s[kd]
-                    big = Y[g] - y0 - d0 * h
-                    r[k] = d0
-                    if o == 2:
-                        r[k + 1] = 2.0 * big / (h * h)
-                    else:
-                        small = Yd[g] - d0
-                        b = (6.0 * small * h - 12.0 * big) / (h * h * h)
-                        r[k + 1] = small / h - 0.5 * b * h
-                        r[k + 2] = b
-            st = u.f_sid(u.c, self.r_vr, self.nr, self.r_ord, r)
-            if st > 1:
-                u.fail("fmi2SetRealInputDerivatives", t, st)
-
-
-def _kernel_entries(u: _Unit):
-    """{role: (kernel operation, C function)} of a unit for the compiled loop, or None.
-    FMI 2: the fmi2 functions the Python loop calls; FMI 3: the raw fmi3 functions under
-    the adapter's fmi2-style shims (the same calls the shims make; FMI 3 has no input
-    derivatives, so no "sid")."""
-    if getattr(u.inst, "fmi_version", 2) == 3:
-        raw = u.inst._fmu._functions
-        e = {"dostep": ("dostep3", raw.get("fmi3DoStep")),
-             "set": ("set3", raw.get("fmi3SetFloat64")),
-             "get": ("get3", raw.get("fmi3GetFloat64")),
-             "god": ("god3", raw.get("fmi3GetOutputDerivatives")), "sid": (None, None)}
-    else:
-        e = {"dostep": ("dostep", u.f_do), "set": ("set", u.f_set), "get": ("get", u.f_get),
-             "god": ("god", u.f_god), "sid": ("sid", u.f_sid)}
-    need = ("dostep", "set", "get") + (("god",) if u.need_rod else ())
-    if not all(isinstance(e[r][1], ctypes._CFuncPtr) for r in need):
-        return None
-    return e
-
-
-class _Pre:
-    """Inputs of an FMU that holds them over a step, set before its doStep to their step
-    means (the point values are set again after the step, for consistent outputs):
-    * from sources that step later: the mean of the linear extrapolation through the
-      source's last two values, y_k + (y_k - y_k-1) / 2 -- not from the source's output
-      derivative, which an FMU that holds its own inputs reports without their rates;
-    * from external signals: the mean of the cubic Taylor polynomial at t_k,
-      s + h/2 s' + h^2/6 s'' + h^3/24 s^(3) (the derivatives captured at t_k).
-    With the mean of the interpolation for sources that stepped before it (_Interp,
-    o = -1) the coupling of such FMUs is second order, not first."""
-
-    def __init__(self, unit: _Unit, entries, ext_entries=()):
-        self.unit = unit
-        self.entries = [(k, g) for k, (vr, g) in enumerate(entries)]
-        nc = len(entries)
-        self.ext = [(nc + k, cols) for k, (vr, cols) in enumerate(ext_entries)]
-        self.n = nc + len(ext_entries)
-        self.vr = _uint_array([vr for vr, g in entries] + [vr for vr, c in ext_entries])
-        self.vals = (ctypes.c_double * max(1, self.n))()
-        self.prev = (ctypes.c_double * max(1, nc))()                     # y_k-1
-        self.ders = (ctypes.c_double * max(1, 4 * len(ext_entries)))()   # s .. s^(3)
-        self.calls = 1
-
-    def start(self, ev0):
-        """At initialization: no earlier value (the first step holds y_0), and the
-        external signals' derivatives at the start."""
-        Y = self.unit.master._Y
-        for k, g in self.entries:
-            self.prev[k] = Y[g]
-        self.capture(ev0)
-
-    def capture(self, ev):
-        """At a communication point: the external signals' derivatives for the next step."""
-        d = self.ders
-        for j, (_, cols) in enumerate(self.ext):
-            for r, c in enumerate(cols):
-                d[4 * j + r] = ev[c]
-
-    def apply(self, t: float, h: float):
-        u = self.unit
-        Y, vals, prev, d = u.master._Y, self.vals, self.prev, self.ders
-        for k, g in self.entries:
-            y = Y[g]
-            vals[k] = y + 0.5 * (y - prev[k])
-            prev[k] = y
-        for j, (k, _) in enumerate(self.ext):
-            i = 4 * j
-            vals[k] = d[i] + h * (0.5 * d[i + 1] + h * (d[i + 2] / 6.0 + h * d[i + 3] / 24.0))
-        st = u.f_set(u.c, self.vr, self.n, vals)
-        if st > 1:
-            u.fail("fmi2SetReal", t, st)
-
-
-def _cval(c) -> int:
-    """The address of an fmi2Component (fmpy keeps an int or a c_void_p)."""
-    return int(c) if isinstance(c, int) else int(c.value)
-
 
 def _order_value(x, name: str):
     if x == "max":
@@ -438,7 +118,7 @@ def _order_value(x, name: str):
 
 # --------------------------------------------------------------------------- master
 
-class Master:
+class Master(_CompiledLoop):
     """Co-simulation master over an `Assembly` of FMI 2 CS FMUs.
 
     Parameters: algorithm "gauss-seidel" | "jacobi"; extrapolation 0 | 1 | "max" (see
@@ -948,7 +628,7 @@ class Master:
     # -------------------------------------------------------------- stepping
     def _fast_tables(self):
         """Per-unit tuples for the Python stepping loop (the fallback of the compiled one,
-        which runs the same calls: see _step_program)."""
+        which runs the same calls: see mountfmi.cosim.program)."""
         fast = []
         for u in self._units:
             interp = u.interp.apply if (self._gs and u.interp is not None) else None
@@ -992,159 +672,7 @@ class Master:
         for pre in self._capture:
             pre.capture(ev1)
 
-    # ------------------------------------------------------ compiled program
-    def _step_program(self):
-        """_macro as a list of kernel operations (same calls, same arithmetic, same
-        order), built once: every buffer it points into lives as long as the master."""
-        if self._program is not None:
-            return self._program
-        from .kernel import OP, WIDTH
-        ops: list[tuple] = []
-        ad = ctypes.addressof
-        Y, Yd, Ydp = self._Y, self._Yd, self._Ydp
-
-        def a(buf, i=0):
-            return ad(buf) + 8 * i
-
-        def fn(f):
-            return ctypes.cast(f, ctypes.c_void_p).value
-
-        def emit(code, tsel, *p):
-            ops.append((OP[code], tsel) + tuple(int(x) for x in p))
-
-        def emit_call(u, role, tsel, *p):
-            """The unit's function for role (fmi2 or fmi3 operation) with arguments p."""
-            code, f = self._kentries[u.name][role]
-            if code is None:
-                raise RuntimeError(f"{u.name}: no {role} entry point for the compiled loop")
-            emit(code, tsel, fn(f), *p)
-
-        def group_set(g, tsel=1):
-            u = g.unit
-            c = _cval(u.c)
-            for k, gi in g.copy_y:
-                emit("copy", tsel, a(g.vals, k), a(Y, gi))
-            for k, col in g.copy_e:
-                emit("ext", tsel, a(g.vals, k), col)
-            emit_call(u, "set", tsel, c, ad(g.vr), g.n, ad(g.vals))
-            if g.nr:
-                rid_only(g, tsel)
-
-        def rid_only(g, tsel=1):
-            u = g.unit
-            for k, gi in g.rcopy_y:
-                emit("copy", tsel, a(g.r_vals, k), a(Yd, gi))
-            for k, gi in g.rcopy_dd:
-                emit("diff", tsel, a(g.r_vals, k), a(Yd, gi), a(Ydp, gi))
-            for k, col in g.rcopy_e:
-                emit("ext", tsel, a(g.r_vals, k), col)
-            emit_call(u, "sid", tsel, _cval(u.c), ad(g.r_vr), g.nr, ad(g.r_ord),
-                      ad(g.r_vals))
-
-        def unit_get(u):
-            emit_call(u, "get", 1, _cval(u.c), ad(u.out_vr), u.n_out, ad(u.y))
-            if u.need_rod:
-                rod_only(u)
-
-        def rod_only(u):
-            emit_call(u, "god", 1, _cval(u.c), ad(u.out_vr), u.n_out, ad(u.rod_order),
-                      ad(u.yd))
-
-        def group_like_set(obj):
-            if isinstance(obj, _Group):
-                group_set(obj)
-            else:  # _Both: a re-set spanning both groups of a unit
-                for g in (obj.unit.early, obj.unit.late):
-                    if g is not None:
-                        group_set(g)
-
-        if self._use_ydd:
-            emit("memmove", 0, ad(Ydp), ad(Yd), ctypes.sizeof(Yd))
-            emit("invh", 0)
-        consistent = self.consistent_outputs
-        for u in self._units:
-            c = _cval(u.c)
-            it = u.interp if self._gs else None
-            if it is not None:
-                if it.n_hold:
-                    for k, gi, kv in it.hold:
-                        if kv is None:
-                            emit("copy", 0, a(it.hold_vals, k), a(Y, gi))
-                        else:
-                            emit("mean2", 0, a(it.hold_vals, k), a(Y, gi),
-                                 a(it.group.vals, kv))
-                    emit_call(u, "set", 0, c, ad(it.hold_vr), it.n_hold, ad(it.hold_vals))
-                if it.nr:
-                    vals, d0s = it.group.vals, it.group.r_vals
-                    for k, gi, kv in it.lin:
-                        emit("lin", 0, a(it.r_vals, k), a(Y, gi), a(vals, kv))
-                    for k, gi, kv, kd, o in it.poly:
-                        if o == 2:
-                            emit("poly2", 0, a(it.r_vals, k), a(Y, gi), a(vals, kv),
-                                 a(d0s, kd))
-                        else:
-                            emit("poly3", 0, a(it.r_vals, k), a(Y, gi), a(vals, kv),
-                                 a(d0s, kd), a(Yd, gi))
-                    emit_call(u, "sid", 0, c, ad(it.r_vr), it.nr, ad(it.r_ord),
-                              ad(it.r_vals))
-            if u.pre is not None:
-                for k, gi in u.pre.entries:
-                    emit("extrap2", 0, a(u.pre.vals, k), a(Y, gi), a(u.pre.prev, k))
-                for j, (k, _) in enumerate(u.pre.ext):
-                    emit("tmean", 0, a(u.pre.vals, k), a(u.pre.ders, 4 * j))
-                emit_call(u, "set", 0, c, ad(u.pre.vr), u.pre.n, ad(u.pre.vals))
-            emit_call(u, "dostep", 0, c, 1)
-            if u.early is not None and consistent:
-                group_set(u.early)
-            if u.n_out:
-                unit_get(u)
-            if u.early is not None and not consistent:
-                group_set(u.early)
-        for kind, obj in self._fixup:
-            if kind == "get":
-                if consistent:
-                    unit_get(obj)
-            else:
-                group_like_set(obj)
-        if self._dfix and consistent:
-            for f, obj in self._dfix:
-                if f is _set_rid_only:
-                    rid_only(obj)
-                else:
-                    rod_only(obj)
-        for pre in self._capture:
-            for j, (_, cols) in enumerate(pre.ext):
-                for r, col in enumerate(cols):
-                    emit("ext", 1, a(pre.ders, 4 * j + r), col)
-        arr = np.zeros((len(ops), WIDTH), dtype=np.uint64)
-        for i, op in enumerate(ops):
-            arr[i, :len(op)] = op
-        self._program = (arr, self._program_owners(ops))
-        return self._program
-
-    def _program_owners(self, ops):
-        """For each operation: the unit (by DoStep/Set/Get function pointer and
-        component) and the FMI call name it reports on failure."""
-        from .kernel import CALL_NAMES as names
-        by_c = {_cval(u.c): u for u in self._units}
-        return [(by_c.get(op[3]) if op[0] in names else None, names.get(op[0], "kernel"),
-                 op[1]) for op in ops]
-
-    def _record_program(self, plan):
-        from .kernel import OP, WIDTH
-        ops = []
-        for u in self._extra_units:
-            code, f = self._kentries[u.name]["get"]
-            ops.append((OP[code], 1, ctypes.cast(f, ctypes.c_void_p).value, _cval(u.c),
-                        ctypes.addressof(u.extra_vr), len(u.extra_names),
-                        ctypes.addressof(u.extra_buf)))
-        for slot, (buf, i) in enumerate(plan):
-            ops.append((OP["rec"], 1, slot, ctypes.addressof(buf) + 8 * i))
-        arr = np.zeros((max(1, len(ops)), WIDTH), dtype=np.uint64)
-        for i, op in enumerate(ops):
-            arr[i, :len(op)] = op
-        return arr, len(ops), self._program_owners(ops)
-
+    # ---------------------------------------------------------------- recording
     def _record_plan(self, names: Sequence[str]):
         a = self.assembly
         plan = []
@@ -1309,50 +837,6 @@ class Master:
         stats.max_step = h
         return block
 
-    def _kernel_ready(self) -> bool:
-        """Whether the step compiles to kernel operations (else the Python loop, or an
-        error with kernel='c')."""
-        try:
-            self._step_program()
-            return True
-        except RuntimeError:
-            if self.kernel == "c":
-                raise
-            self._klib = None
-            return False
-
-    def _run_kernel(self, grid, k0, n, h, stop, every, plan, chunk):
-        """Steps k0 .. n-1 in the compiled loop (see kernel.c); the same external-signal
-        chunks as the Python loop, so the same numbers."""
-        from .kernel import run as krun
-        ops, owners = self._step_program()
-        rops, nrops, rowners = self._record_program(plan)
-        width = max(1, len(plan))
-        ks = np.arange(k0 + 1, n + 1)
-        rec_k = ks[(ks % every == 0) | (ks == n)]
-        out = np.empty((len(rec_k), width))
-        written = 0
-        ext = bool(self._ext_cols)
-        # external signals: the Python loop's chunks (same numbers); otherwise pieces
-        # of 64 k steps, so Ctrl-C is seen between them
-        step_chunk = chunk if ext else 1 << 16
-        for kb in range(k0, n, step_chunk):
-            ke = min(kb + step_chunk, n)
-            ev = (np.ascontiguousarray(self._ev_array(grid[kb + 1 - k0:kb + 1 - k0 + chunk]))
-                  if ext else None)
-            st, nr, self._inv_h, k, i = krun(self._klib, ops, len(ops), rops, nrops,
-                                             self._seg[0], h, stop, kb, ke, n, every, False,
-                                             ev, kb + 1, out[written:], self._inv_h)
-            written += nr
-            if st != 0:
-                unit, call, tsel = (owners + rowners)[i] if 0 <= i < len(owners) + nrops \
-                    else (None, "kernel", 0)
-                t = float(grid[k - k0 + tsel])
-                if unit is None:
-                    raise CosimError("master", "kernel", t, f"operation {i} failed ({st})")
-                unit.fail(call, t, st)
-        return grid[rec_k - k0], out[:written]
-
     # ---------------------------------------------------------- variable step
     def _save(self):
         for u in self._units:
@@ -1449,137 +933,10 @@ class Master:
             self._record(plan, stop, times, rows)
 
 
-# ----------------------------------------------------------------------- helpers
+# -------------------------------------------------------------------- one run
 
 def simulate(assembly: Assembly, stop_time: float, record: Sequence[str] = (),
              record_interval: float | None = None, **master_options) -> Result:
     """One run of a fresh master (closed afterwards)."""
     with Master(assembly, **master_options) as m:
         return m.run(stop_time, record, record_interval)
-
-
-def _bare_loop(assembly: Assembly, order: list[str], steps: int, h: float, record: str,
-               derivatives: bool):
-    """The same calls as the master, in a plain loop over fmpy's high-level API:
-    per FMU and step doStep, setReal (and setRealInputDerivatives), getReal (and
-    getRealOutputDerivatives)."""
-    insts = {}
-    for name in order:
-        c = assembly.component(name)
-        loaded = assembly.fmu(name)
-        inst = instantiate(loaded, "cs", name)
-        inst.setupExperiment(tolerance=1e-10, startTime=0.0)
-        set_parameters(inst, loaded, dict(c.parameters))
-        inst.enterInitializationMode()
-        inst.exitInitializationMode()
-        insts[name] = (inst, loaded)
-    values: dict[str, float] = {}
-    slopes: dict[str, float] = {}
-    plan = []
-    for name in order:
-        inst, loaded = insts[name]
-        ins = [con for con in assembly.connections if _split(con.dst)[0] == name]
-        outs = sorted({_split(con.src)[1] for con in assembly.connections
-                       if _split(con.src)[0] == name}, key=lambda v: loaded.vr[v])
-        plan.append((inst, [loaded.vr[_split(c.dst)[1]] for c in ins], [c.src for c in ins],
-                     [loaded.vr[v] for v in outs], [f"{name}.{v}" for v in outs]))
-        for n in [f"{name}.{v}" for v in outs]:
-            values[n] = slopes[n] = 0.0
-    rec = []
-    w0 = _time.perf_counter()
-    for k in range(steps):
-        t = k * h
-        for inst, in_vr, in_src, out_vr, out_names in plan:
-            inst.doStep(t, h)
-            if in_vr:
-                inst.setReal(in_vr, [values[s] for s in in_src])
-                if derivatives:
-                    inst.setRealInputDerivatives(in_vr, [1] * len(in_vr),
-                                                 [slopes[s] for s in in_src])
-            if out_vr:
-                for n, v in zip(out_names, inst.getReal(out_vr)):
-                    values[n] = v
-                if derivatives:
-                    for n, v in zip(out_names, inst.getRealOutputDerivatives(
-                            out_vr, [1] * len(out_vr))):
-                        slopes[n] = v
-        rec.append(values[record])
-    wall = _time.perf_counter() - w0
-    for inst, *_ in plan:
-        inst.terminate()
-        inst.freeInstance()
-    return wall
-
-
-def _raw_loop(master: "Master", steps: int, h: float) -> float:
-    """The floor: the master's own FMI calls for extrapolation 0 (GS hold set, doStep,
-    setReal of the early inputs, getReal, setReal of the late inputs) straight into
-    ctypes with its preallocated buffers, without any coupling logic (no copies)."""
-    master.reset()
-    master._initialize()
-    gs = master._gs
-    units = []
-    for u in master._units:
-        it = u.interp if gs else None
-        units.append((u.f_do, u.f_set, u.f_get, u.c, u.early, u.out_vr, u.n_out, u.y,
-                      (it.hold_vr, it.n_hold, it.hold_vals) if it is not None and it.n_hold
-                      else None))
-    late = [(g.unit.f_set, g.unit.c, g.vr, g.n, g.vals) for kind, g in master._fixup
-            if kind == "set"]
-    w0 = _time.perf_counter()
-    for k in range(steps):
-        t = k * h
-        for f_do, f_set, f_get, c, early, out_vr, n_out, y, hold in units:
-            if hold is not None:
-                f_set(c, hold[0], hold[1], hold[2])
-            f_do(c, t, h, 1)
-            if early is not None:
-                f_set(c, early.vr, early.n, early.vals)
-            if n_out:
-                f_get(c, out_vr, n_out, y)
-        for f_set, c, vr, n, vals in late:
-            f_set(c, vr, n, vals)
-    return _time.perf_counter() - w0
-
-
-def benchmark_overhead(mount: str = "parallel", steps: int = 5000, repeats: int = 5,
-                       algorithm: str = "jacobi", extrapolation=0,
-                       fmu_dir="fmus", kernel: str = "auto") -> dict:
-    """Cost of the master's stepping loop against a bare Python loop of the same fmpy
-    calls on the stitched 3-FMU quarter car, measured in one run (best of `repeats`,
-    interleaved).
-
-    The bare loop uses fmpy's high-level FMU2Slave API, per FMU and step one doStep,
-    setReal and getReal (plus setRealInputDerivatives / getRealOutputDerivatives when
-    extrapolation >= 1), and records body.s like the master does.  Returns a dict with
-    "ratio" = master / bare, the times in seconds and per step in microseconds, and the
-    FMI calls per step of both.  With extrapolation 0 it also times the floor, a loop of
-    the same calls straight into ctypes with preallocated buffers ("ratio_to_raw_ctypes").
-    kernel: the master's stepping loop ("auto": compiled when available, "python").
-    """
-    from ..excitation import Sine
-    from .assembly import quarter_car
-    asm = quarter_car(mount, "stitched", fmu_dir=fmu_dir, base=Sine(0.01, 2.0))
-    h = 1e-3
-    stop = steps * h
-    derivs = extrapolation != 0
-    best_m = best_b = best_f = math.inf
-    with Master(asm, algorithm=algorithm, extrapolation=extrapolation, step=h,
-                kernel=kernel) as m:
-        compiled = m._klib is not None
-        for _ in range(repeats):
-            r = m.run(stop, record=["body.s"])
-            best_m = min(best_m, r.stats.wall_time)
-            best_b = min(best_b, _bare_loop(asm, m.order, steps, h, "body.s", derivs))
-            if extrapolation == 0:
-                best_f = min(best_f, _raw_loop(m, steps, h))
-        calls = m._calls_per_step
-    bare_calls = sum(1 + (1 + derivs if any(_split(c.dst)[0] == n for c in asm.connections)
-                          else 0) + (1 + derivs) for n in m.order)
-    return {"ratio": best_m / best_b, "master_s": best_m, "bare_s": best_b,
-            "per_step_master_us": best_m / steps * 1e6,
-            "per_step_bare_us": best_b / steps * 1e6,
-            "fmi_calls_per_step_master": calls, "fmi_calls_per_step_bare": bare_calls,
-            "compiled_loop": compiled,
-            "raw_ctypes_s": best_f if extrapolation == 0 else None,
-            "ratio_to_raw_ctypes": best_m / best_f if extrapolation == 0 else None}
