@@ -23,7 +23,7 @@ JSON), each with its goals and pass/miss:
    of the two) and with the previous default options.
    A diagnostic pass (first repeat) counts the master pieces (a run per frequency,
    continued until settled), communication steps and FMU internal steps.
-2. ``master``   -- `cosim.master.benchmark_overhead` on the stitched series quarter car:
+2. ``master``   -- `cosim.overhead.benchmark_overhead` on the stitched series quarter car:
    the master's cost per communication step against a bare loop of the same fmpy
    set/get/doStep calls, for the configuration the experiments use (Gauss-Seidel,
    extrapolation 1) and for the function's default (Jacobi, extrapolation 0, which also
@@ -415,7 +415,7 @@ def bench_curve(fmu_dir: Path, sizes: dict, repeat: int, log: Callable) -> dict:
 # ----------------------------------------------------------------- 2. the master
 
 def bench_master(fmu_dir: Path, sizes: dict, repeat: int, log: Callable) -> dict:
-    from ..cosim.master import benchmark_overhead
+    from ..cosim.overhead import benchmark_overhead
     runs = []
     keep = ("ratio", "per_step_master_us", "per_step_bare_us", "fmi_calls_per_step_master",
             "fmi_calls_per_step_bare", "ratio_to_raw_ctypes")
