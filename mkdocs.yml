@@ -21,6 +21,8 @@ theme:
   palette:
     - scheme: default
       primary: indigo
+extra_css:
+  - stylesheets/fmu-pages.css
 plugins:
   - search
   - mkdocstrings:

@@ -4,16 +4,21 @@
   option, and the README's table of verbs a line for every verb;
 * every command line the README, the handbook and the examples show parses with the real
   parser (a renamed or removed option fails here);
-* every FMU of the manifest has its generated page, listing every variable its
-  modelDescription declares;
+* every FMU of the manifest has its generated page, which is the FMU's own
+  documentation/index.html (every heading, formula and variable of it) and lists every
+  variable its modelDescription declares;
 * the README is one screen, and every relative link in it and in the handbook resolves
   (to a file, a generated page, or a heading of the page it names).
 """
 from __future__ import annotations
 
+import html
+import json
 import re
 import shlex
 import sys
+import zipfile
+from html.parser import HTMLParser
 from pathlib import Path
 
 import fmpy
@@ -134,6 +139,50 @@ def test_documented_commands_parse():
 
 # ------------------------------------------------------------------- the FMUs
 
+def _shown(fmu_dir, manifest, model):
+    """The FMU whose documentation the site page shows: the FMI 2 one, else the FMI 3 one."""
+    if model in manifest["models"]:
+        return fmu_dir / manifest["models"][model].get("path", f"{model}.fmu")
+    return fmu_dir / manifest["fmi3_models"][model].get("path", f"fmi3/{model}.fmu")
+
+
+_VOID = {"area", "base", "br", "col", "embed", "hr", "img", "input", "link", "meta",
+         "source", "track", "wbr"}
+
+
+class _Facts(HTMLParser):
+    """From an FMU's documentation/index.html: its h2 headings, its formulas and the
+    text of every <code> in its tables (the variable names)."""
+
+    def __init__(self, html):
+        super().__init__()
+        self.stack, self.h2, self.formulas, self.codes = [], [], [], []
+        self.feed(html)
+
+    def handle_starttag(self, tag, attrs):
+        if tag in _VOID:
+            return
+        self.stack.append((tag, dict(attrs).get("class")))
+        if tag == "h2":
+            self.h2.append("")
+        elif tag == "code" and any(t == "table" for t, _ in self.stack):
+            self.codes.append("")
+        elif self.stack[-1] == ("p", "formula"):
+            self.formulas.append("")
+
+    def handle_endtag(self, tag):
+        assert self.stack.pop()[0] == tag, tag
+
+    def handle_data(self, data):
+        tags = [t for t, _ in self.stack]
+        if tags and tags[-1] == "h2":
+            self.h2[-1] += data
+        elif tags and tags[-1] == "code" and "table" in tags:
+            self.codes[-1] += data
+        elif self.stack and self.stack[-1] == ("p", "formula"):
+            self.formulas[-1] += data
+
+
 def test_every_fmu_of_the_manifest_has_its_page():
     fmu_dir = data.fmu_dir()
     manifest = fmu_pages.manifest(fmu_dir)
@@ -143,17 +192,93 @@ def test_every_fmu_of_the_manifest_has_its_page():
     for model in sorted(models):
         assert f"[{model}]({model}.md)" in table, model
         page = fmu_pages.render(fmu_dir, model)
-        entry = manifest["models"].get(model) or manifest["fmi3_models"][model]
-        path = fmu_dir / entry.get("path", f"{model}.fmu")
-        md = fmpy.read_model_description(str(path))
+        md = fmpy.read_model_description(str(_shown(fmu_dir, manifest, model)))
+        assert md.description and html.escape(md.description, quote=False) in page, model
         for v in md.modelVariables:
-            if v.causality in ("input", "output", "parameter") and "." not in v.name:
-                name = re.sub(r"\[\d+\]$", "[1..", v.name)
-                assert f"`{name}" in page, (model, v.name)
-        for binary in entry["binaries_sha256"]:
-            assert f"`{binary.split('/')[1]}`" in page, (model, binary)
+            assert f"<code>{html.escape(v.name, quote=False)}</code>" in page, (model, v.name)
+        for key in ("models", "fmi3_models"):
+            for binary in manifest[key].get(model, {}).get("binaries_sha256", {}):
+                assert f"`{binary.split('/')[1]}`" in page, (model, binary)
+        entry = manifest["models"].get(model) or manifest["fmi3_models"][model]
         if entry.get("transfer"):
-            assert "## Transfer function" in page, model
+            assert "## Transfer function {#transfer-function}" in page, model
+
+
+def test_an_fmu_page_is_the_fmus_own_documentation():
+    """Every heading, formula and table entry of the FMU's documentation/index.html is on
+    its site page, and no link of it points into the FMU (a broken link on the site)."""
+    fmu_dir = data.fmu_dir()
+    manifest = fmu_pages.manifest(fmu_dir)
+    for model in fmu_pages.models(fmu_dir):
+        with zipfile.ZipFile(_shown(fmu_dir, manifest, model)) as z:
+            facts = _Facts(z.read("documentation/index.html").decode())
+        page = fmu_pages.render(fmu_dir, model)
+        assert len(facts.h2) >= 6 and len(facts.codes) > 3, model
+        for h2 in facts.h2:
+            assert re.search(rf"^## {re.escape(h2)}( {{#[\w-]+}})?$", page, re.M), (model, h2)
+        for text in facts.formulas + facts.codes:
+            assert html.escape(text, quote=False) in page, (model, text)
+        if manifest["models"].get(model, {}).get("transfer"):
+            assert facts.formulas, model
+        for target in re.findall(r'(?:href|src)="([^"]*)"', page):
+            assert re.match(r"https?:|mailto:|#", target), (model, target)
+        assert "<code>documentation/licenses/LICENSE.txt</code>" in page, model
+
+
+def _copy_with_page(src, dest, change):
+    """A copy of the FMU `src` at `dest` whose documentation/index.html is change(html)."""
+    dest.parent.mkdir(parents=True, exist_ok=True)
+    with zipfile.ZipFile(src) as z, zipfile.ZipFile(dest, "w") as out:
+        for info in z.infolist():
+            content = z.read(info)
+            if info.filename == "documentation/index.html":
+                content = change(content.decode()).encode()
+            out.writestr(info, content)
+
+
+def test_the_page_follows_a_changed_fmu_documentation(tmp_path):
+    fmu_dir, model = data.fmu_dir(), "QuarterCarSeries"
+    manifest = fmu_pages.manifest(fmu_dir)
+    formula = "T(s) = C·K / (C·M·s² + K·M·s + C·K)"
+    assert formula in fmu_pages.render(fmu_dir, model)
+
+    def change(page):
+        assert formula in page
+        page = page.replace(formula, "T(s) = 42")
+        return page.replace("</main>", '<section id="extra"><h2>A new section</h2>'
+                            "<p>Only in <i>this</i> copy.</p></section></main>")
+
+    (tmp_path / "manifest.json").write_text(json.dumps(
+        {"models": {model: manifest["models"][model]},
+         "fmi3_models": {model: manifest["fmi3_models"][model]}}))
+    _copy_with_page(fmu_dir / f"{model}.fmu", tmp_path / f"{model}.fmu", change)
+    page = fmu_pages.render(tmp_path, model)
+    assert "T(s) = 42" in page and formula not in page
+    assert "\n## A new section {#extra}\n" in page
+    assert "<p>Only in <i>this</i> copy.</p>" in page
+    assert page.index("## Where it comes from") < page.index("## A new section")
+
+
+def test_a_model_with_only_an_fmi3_fmu_shows_the_fmi3_page(tmp_path):
+    fmu_dir, model = data.fmu_dir(), "Body"
+    entry = fmu_pages.manifest(fmu_dir)["fmi3_models"][model]
+    (tmp_path / "manifest.json").write_text(json.dumps({"fmi3_models": {model: entry}}))
+    path = entry.get("path", f"fmi3/{model}.fmu")
+    _copy_with_page(fmu_dir / path, tmp_path / path, lambda page: page)
+    page = fmu_pages.render(tmp_path, model)
+    assert f"FMI 3.0 `fmus/{path}`" in page and "FMI 2.0" not in page
+    assert "<dd>3.0: " in page and "FMI 3 variant" not in page
+    assert "<code>time</code>" in page
+
+
+def test_a_malformed_fmu_page_fails_the_build(tmp_path):
+    fmu_dir, model = data.fmu_dir(), "Body"
+    entry = fmu_pages.manifest(fmu_dir)["models"][model]
+    (tmp_path / "manifest.json").write_text(json.dumps({"models": {model: entry}}))
+    _copy_with_page(fmu_dir / f"{model}.fmu", tmp_path / f"{model}.fmu",
+                    lambda page: page.replace("</h2>", "", 1))
+    with pytest.raises(ValueError, match="not well-formed"):
+        fmu_pages.render(tmp_path, model)
 
 
 # ------------------------------------------------------------ README and links

@@ -1,8 +1,8 @@
 """MkDocs hook: the pages generated from the project itself when the handbook is built.
 
 * the CLI reference on ``cli.md``, from the argparse parsers (`cli_reference`);
-* ``fmus/<Model>.md`` for every FMU of the manifest, and the table of them on
-  ``fmus/index.md`` (`fmu_pages`);
+* ``fmus/<Model>.md`` for every FMU of the manifest (its own documentation/index.html),
+  and the table of them on ``fmus/index.md`` (`fmu_pages`);
 * ``examples/index.md`` and ``examples/<name>.md`` with each example's figure
   (`example_pages`).
 
