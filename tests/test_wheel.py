@@ -85,6 +85,12 @@ def test_release_is_complete_and_byte_reproducible(tmp_path):
                             *(str(rel / n) for n in sorted(names) if n.startswith("mountfmi-")
                               and not n.endswith("-fmus.zip"))], capture_output=True, text=True)
     assert twine.returncode == 0, twine.stdout + twine.stderr
+    # the wheel's own layout: no stray top-level module, no empty or misplaced file
+    # (W002, the licence copies and equal reference options, is ignored in pyproject.toml)
+    contents = subprocess.run([sys.executable, "-m", "check_wheel_contents", "--config",
+                               str(ROOT / "pyproject.toml"), str(direct)],
+                              capture_output=True, text=True)
+    assert contents.returncode == 0, contents.stdout + contents.stderr
 
     # the wheel carries the data: every FMU of the manifest, the library, the references
     manifest = json.loads((data.fmu_dir() / "manifest.json").read_text())
