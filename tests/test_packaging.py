@@ -111,6 +111,21 @@ def test_release_refuses_a_folder_that_is_not_empty(tmp_path, capsys):
     assert err.count("\n") == 1 and "not empty" in err
 
 
+def test_release_input_errors_come_before_any_write(tmp_path, monkeypatch, capsys):
+    """The API says it with ReleaseInputError, the CLI with one line and exit 2, and
+    neither writes anything: a folder that is not empty, and no checkout to release."""
+    from mountfmi.tools import release
+    (tmp_path / "x").write_text("x")
+    with pytest.raises(release.ReleaseInputError, match="not empty"):
+        release.release(tmp_path, log=lambda *_: None)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["x"]
+    monkeypatch.setattr(data, "checkout", lambda: None)
+    out = tmp_path / "new"
+    assert cli.main(["release", "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "from a checkout" in err and not out.exists()
+
+
 def test_the_fmus_and_ssp_files_carry_the_package_version(tmp_path):
     """One version: the package's, the library's, every FMU's and the SSP files'."""
     import zipfile

@@ -31,12 +31,17 @@ from pathlib import Path
 from .. import __version__, data
 from ..atomic import write_zip
 
-__all__ = ["ReleaseError", "source_date_epoch", "build_dists", "fmu_bundle",
+__all__ = ["ReleaseError", "ReleaseInputError", "source_date_epoch", "build_dists", "fmu_bundle",
            "modelica_bundle", "write_sums", "release", "register_cli"]
 
 
 class ReleaseError(Exception):
     """A release step failed; the message names the step."""
+
+
+class ReleaseInputError(ReleaseError):
+    """No release can be made from what was given (not a checkout, a folder not empty):
+    the user's to fix (CLI: exit 2), checked before anything is written."""
 
 
 def source_date_epoch(root: Path) -> int:
@@ -224,11 +229,12 @@ def release(out: Path, log=print) -> list[Path]:
     """Write the release into the new or empty folder `out`; the files written."""
     root = data.checkout()
     if root is None:
-        raise ReleaseError("a release is made from a checkout (an installed package has no "
+        raise ReleaseInputError("a release is made from a checkout (an installed package has no "
                            "pyproject.toml and no history): git clone, then run it there")
     out = Path(out)
     if out.exists() and any(out.iterdir()):
-        raise ReleaseError(f"{out} is not empty: a release goes into a new or empty folder")
+        raise ReleaseInputError(f"{out} is not empty: a release goes into a new or empty "
+                                "folder")
     epoch = source_date_epoch(root)
     out.mkdir(parents=True, exist_ok=True)
     work = Path(tempfile.mkdtemp(prefix=".release-", dir=out))
@@ -269,12 +275,10 @@ def register_cli(sub):
 def _cmd(args) -> int:
     from ..cli import ComputationError, UsageError, check_out_dir
     out = check_out_dir(args.out, "release")
-    if out.exists() and out.is_dir() and any(out.iterdir()):
-        raise UsageError(f"release: --out {out} is not empty: give a new or empty folder")
     try:
         release(out)
+    except ReleaseInputError as exc:
+        raise UsageError(f"release: {exc}") from None
     except ReleaseError as exc:
-        if data.checkout() is None:
-            raise UsageError(f"release: {exc}") from None
         raise ComputationError(str(exc)) from None
     return 0
