@@ -4,9 +4,10 @@ A measured road record is a CSV of time [s] and displacement [m]. Here one is ma
 stand in for it: 400 s at 250 Hz of a random road with the displacement spectrum of an
 ISO 8608 class C road under a car at 20 m/s (random phases on every FFT bin of the
 record, so, like a measured record, it does not repeat itself within its length; the
-harness's `ISO8608Road` repeats every 1/(dn · speed) = 25 s, and a record that repeats
-itself makes its two halves agree whatever the error). It is written with a header line,
-as a user's file would have. Then the documented command
+harness's `ISO8608Road` repeats every 1/(dn · speed) = 25 s, and the method would find
+that period and estimate T at its harmonics instead: docs/experiments.md, "A periodic
+record"). It is written with a header line, as a user's file would have. Then the
+documented command
 
     python -m mountfmi run --mount typeII --method record --record road.csv \
         --assembly stitched --freq 0.3:30:25:log --out record.csv

@@ -44,7 +44,10 @@ Richardson (H1 again at half the segment length: the bias grows as df^2, so the
 difference is 3 times the bias at df) and the random error sqrt((1-g^2)/(2 n_d g^2)) of
 the coherence g^2 over n_d segments; record (a user's base-motion record) the same two
 and half the change of T between the record's two halves (a start-up transient or a
-record that is not stationary shows there); linearize the rounding bound of its linear
+record that is not stationary shows there), and on a periodic record (estimated at its
+harmonics) the halves, the coherence over its periods, the spline between the harmonics
+(Richardson) and no-excitation where a harmonic beside the frequency has no base motion;
+linearize the rounding bound of its linear
 solves (eps cond(sI - A) times the cancellation; the directional derivatives are exact).
 """
 from __future__ import annotations
@@ -86,6 +89,11 @@ VALIDITY = {
                     "cancellation in C x + D u",
     "interpolation": "linear interpolation from the FFT grid (multisine at='requested': "
                      "between the lines) against a cubic spline",
+    "spline": "cubic spline between the harmonics of a periodic record against the "
+              "splines through every other harmonic, / 8 (Richardson, with a margin: "
+              "SPLINE_RICHARDSON)",
+    "no-excitation": "a periodic record has no base motion at this frequency: one of the "
+                     "two harmonics of its period beside it carries none",
     "non-finite": "T is not a finite number",
 }
 
@@ -599,6 +607,128 @@ def record_table(record) -> "ex.Table":
         raise ValueError(msg if str(path) in msg else f"base record {path}: {msg}") from None
 
 
+#: A record is taken as periodic when, after its fade-in and start-up time, it repeats
+#: after some lag to within this normalised difference sqrt(sum (x(t + P) - x(t))^2 /
+#: (sum x(t)^2 + sum x(t + P)^2)) (0: exact repetition, about 1: unrelated; 0.3 leaves
+#: about 9 % of the record's power to what does not repeat, noise).
+PERIODIC_MAX_DIFFERENCE = 0.3
+
+#: A harmonic of a periodic record carries base motion when its amplitude (what repeats
+#: and what does not: a record's noise is motion too) is at least LINE_FLOOR of the
+#: largest within LINE_NEIGHBOURS harmonics either side of it, at least ALIAS_FLOOR of the
+#: largest of all, and it lies in the record's own band (not above its highest harmonic,
+#: `_record_band_top`: there are only the spline's images). Below LINE_FLOOR the line is
+#: the spline's and the run's own error rather than motion: the simulated output has a
+#: periodic error of about 1e-4 of its neighbouring lines (measured, direct engine) that
+#: no period-to-period measure can see, so a line 1e-2 below its neighbours could be 1 %
+#: wrong; at the ISO 8608 road's band edges the lines drop by 1e-5 and more.
+LINE_FLOOR = 1e-2
+LINE_NEIGHBOURS = 10
+
+#: The run of a periodic record is sampled at 2.5 times its highest harmonic whose
+#: amplitude is at least this fraction of the largest (weaker ones alias harmlessly).
+ALIAS_FLOOR = 1e-6
+
+
+def _difference_function(x):
+    """d^2(L) = sum (x[i + L] - x[i])^2 / (sum x[i + L]^2 + sum x[i]^2) over the overlap,
+    for every lag L (YIN's difference function, normalised by the overlap's energy; x
+    less its mean): 0 where x repeats after L samples, about 1 where it is unrelated."""
+    from scipy import signal
+    x = np.asarray(x, float) - np.mean(x)
+    n = x.size
+    r = signal.correlate(x, x, mode="full", method="fft")[n - 1:]
+    c = np.concatenate([[0.0], np.cumsum(x * x)])
+    lag = np.arange(n)
+    e = (c[n] - c[lag]) + c[n - lag]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.clip((e - 2.0 * r) / e, 0.0, None)
+
+
+def _repeat_difference(table, t, period):
+    """The normalised difference of the record at t against t + period (see
+    PERIODIC_MAX_DIFFERENCE), from the spline itself (any period, not only whole steps)."""
+    a, b = table.s(t), table.s(t + period)
+    den = np.sum((a - a.mean()) ** 2) + np.sum((b - b.mean()) ** 2)
+    return float(np.sqrt(np.sum((a - b) ** 2) / den)) if den > 0 else np.inf
+
+
+def record_period(table, t_start, max_difference=PERIODIC_MAX_DIFFERENCE):
+    """(period [s], normalised difference) of the part of `table` after t_start if it
+    repeats at least twice in it, else None.
+
+    The record (sampled at its median row spacing) against itself shifted by each lag up
+    to half its length (`_difference_function`); past the first lag where it no longer
+    resembles itself (d^2 > 0.5), each local minimum below max_difference is a candidate,
+    refined between samples by a parabola and checked on the spline; the period is the
+    shortest candidate that repeats as well as the best one does (to 10 times its
+    difference or 1e-3), so neither a multiple of the period nor a near-repetition of a
+    part of the record is taken for it."""
+    times = np.asarray(table.times, float)
+    t_end = float(times[-1])
+    dt = float(np.median(np.diff(times)))
+    n = int(math.floor((t_end - t_start) / dt)) + 1
+    if n < 16:
+        return None
+    tt = t_start + np.arange(n) * dt
+    d2 = _difference_function(table.s(tt))
+    half = n // 2
+    apart = np.nonzero(d2[1:half + 1] > 0.5)[0]
+    if not apart.size:
+        return None
+    lo = int(apart[0]) + 1
+    L = np.arange(max(lo, 1), half)
+    L = L[(d2[L] <= d2[L - 1]) & (d2[L] < d2[L + 1]) & (d2[L] < max_difference ** 2)]
+    cands = []
+    for k in L:
+        a, b, c = d2[k - 1], d2[k], d2[k + 1]
+        curv = a - 2.0 * b + c
+        shift = 0.5 * (a - c) / curv if curv > 0 else 0.0
+        period = (k + float(np.clip(shift, -0.5, 0.5))) * dt
+        cands.append(period)
+    checked = []
+    for period in cands:   # shortest first; one that repeats to 1e-3 ends the search
+        d = _repeat_difference(table, tt[tt + period <= t_end], period)
+        if d <= max_difference:
+            checked.append((period, d))
+            if d <= 1e-3:
+                break
+    if not checked:
+        return None
+    best = min(d for _, d in checked)
+    period, d = min((p, d) for p, d in checked if d <= max(10.0 * best, 1e-3))
+    # polished on the spline: the period to 1e-9 of itself (a harmonic k drifts by
+    # 2 pi k m dP / P over m periods)
+    from scipy.optimize import minimize_scalar
+    use = tt[tt + period + dt <= t_end]
+    opt = minimize_scalar(lambda p: _repeat_difference(table, use, p), method="bounded",
+                          bounds=(period - 0.5 * dt, period + 0.5 * dt),
+                          options={"xatol": 1e-9 * period})
+    if opt.success and opt.fun <= d:
+        period, d = float(opt.x), float(opt.fun)
+    # a periodic record repeats as well after the most periods that fit in half of it as
+    # after one; a narrow-band random one (a lightly damped resonance's response)
+    # resembles itself after one period and less and less after more
+    j = int((n - 1) * dt / 2.0 / period)
+    if j >= 2:
+        dj = _repeat_difference(table, tt[tt + j * period <= t_end], j * period)
+        if dj > 2.0 * d + 1e-3:
+            return None
+    return period, d
+
+
+def _record_band_top(table, period, t_end):
+    """Highest harmonic [Hz] of a periodic record with an amplitude above ALIAS_FLOOR of
+    the largest: its last whole period sampled on a grid that divides the period, so the
+    FFT has no leakage."""
+    dt = float(np.median(np.diff(np.asarray(table.times, float))))
+    n = int(math.ceil(period / dt))
+    x = table.s(t_end - period + np.arange(n) * (period / n))
+    a = np.abs(np.fft.rfft(x - x.mean()))[1:]
+    k = np.nonzero(a >= ALIAS_FLOOR * a.max())[0]
+    return float((k[-1] + 1) / period) if k.size else 0.0
+
+
 def _method_record(eng, freqs, o, info):
     """T under a user's base-motion record (a measured road or shaker displacement): the
     record, moved to start at 0 and faded in over its first tenth (at most 5 s), drives
@@ -606,7 +736,19 @@ def _method_record(eng, freqs, o, info):
     50 % overlap, `segments` segments over what is left) on the FFT grid, interpolated.
     The record's length sets the resolution: the validity says where it is too coarse
     (Richardson), where the two halves disagree (a transient, a non-stationary record)
-    and where the coherence is low."""
+    and where the coherence is low.
+
+    A periodic record (one that repeats at least twice after the start-up time, e.g. one
+    made from the ISO8608Road source, period 1/(dn speed): `record_period`) has a line
+    spectrum: base motion only at the harmonics k/P. Welch segments longer than P put
+    most FFT bins between the lines, where H1 is the leakage of the nearest line (T at
+    that line, not at the bin) while the coherence is 1 and the halves agree: about 4 %
+    wrong at the series mount's resonance with no warning. Such a record is analysed
+    period-synchronously instead (`_record_periodic`): the step divides P, the run is
+    sampled fast enough for the record's highest harmonic not to alias, H1 is Welch over
+    whole periods (two a segment, Hann, one apart), exact at the harmonics, and a cubic
+    spline between them; a requested frequency is flagged (no-excitation, unbounded)
+    where a harmonic beside it carries no base motion."""
     rec = record_table(o["base_record"])
     if np.ptp(rec.values) == 0.0:
         raise ValueError("the base record's displacement is constant: no base motion to "
@@ -625,6 +767,19 @@ def _method_record(eng, freqs, o, info):
         raise ValueError(f"base record of {duration:g} s: too short for {segs} Welch segments "
                          f"down to {float(freqs[0]):g} Hz (about {need:.3g} s needed, or a "
                          "higher lowest frequency)")
+    nyquist = float(rec.band_hz[1])
+    info["record"] = {"duration_s": duration, "rows": int(rec.times.size),
+                      "start_s": t0, "fade_s": t_fade, "record_nyquist_hz": nyquist}
+    above = int(np.sum(freqs > nyquist))
+    if above:
+        info.setdefault("warnings", []).append(
+            f"record: {above} frequencies above the record's Nyquist frequency "
+            f"{nyquist:g} Hz: there the base motion is the spline between its rows")
+    periodic = record_period(table, n_skip * h)
+    if periodic is not None:
+        out = _record_periodic(eng, freqs, o, info, table, duration, t_fade, periodic)
+        if out is not None:
+            return out
     n_use = n_seg * (segs + 1) // 2
     sess = eng.start(ex.Faded(table, t_fade), h)
     sess.advance(n_skip + n_use)
@@ -649,11 +804,8 @@ def _method_record(eng, freqs, o, info):
                   _interp_complex(Hb.frequency_hz, Hb.response, freqs)) / 2.0
     res_bias = _rel(_interp_complex(Hh.frequency_hz, Hh.response, freqs), H_out) / 3.0
     df = fs / n_seg
-    nyquist = float(rec.band_hz[1])
-    info["record"] = {"duration_s": duration, "rows": int(rec.times.size),
-                      "start_s": t0, "fade_s": t_fade, "skipped_s": n_skip * h,
-                      "used_s": n_use * h, "step_s": h, "segments": segs, "df_hz": df,
-                      "record_nyquist_hz": nyquist}
+    info["record"].update({"skipped_s": n_skip * h, "used_s": n_use * h, "step_s": h,
+                           "segments": segs, "df_hz": df, "periodic": False})
     info["estimator"] = ("Welch H1 (Hann, 50 % overlap) over the record after its fade-in "
                          "and start-up transient, linearly interpolated")
     below = int(np.sum(freqs < 2.0 * df))
@@ -661,16 +813,139 @@ def _method_record(eng, freqs, o, info):
         info.setdefault("notes", []).append(
             f"record: {below} frequencies below twice the resolution {df:.3g} Hz of a "
             f"{duration:g} s record (a longer record resolves them)")
-    above = int(np.sum(freqs > nyquist))
-    if above:
-        info.setdefault("warnings", []).append(
-            f"record: {above} frequencies above the record's Nyquist frequency "
-            f"{nyquist:g} Hz: there the base motion is the spline between its rows")
     info["validity_parts"] = {"resolution": res_bias, "halves": halves,
                               "random": np.sqrt((1.0 - g2) / (2.0 * segs * g2)),
                               "interpolation": _interp_error(H1.frequency_hz, H1.response,
                                                              freqs)}
     return freqs, H_out, coh
+
+
+def _record_periodic(eng, freqs, o, info, table, duration, t_fade, periodic):
+    """The period-synchronous estimate of `_method_record` for a record of period P, or
+    None when fewer than two whole periods fit after the start-up time on its step.
+
+    Welch H1 over segments of two whole periods, Hann window (the periodic, DFT-even one),
+    one period apart: a harmonic k/P falls on bin 2k of a segment, and the window's
+    spectrum is three bins wide, so each even bin holds its own harmonic only (exact, no
+    leakage from the others) while what does not repeat (a record's noise) leaks no more
+    than through any Hann window. With two periods only, one segment of one period,
+    boxcar (exact at the harmonics too)."""
+    period, difference = periodic
+    f_top = _record_band_top(table, period, duration)
+    fs_min = max(_fs(eng, o, float(freqs[-1])), 2.5 * f_top)   # no harmonic aliases
+    n_pp = int(math.ceil(period * fs_min))                      # samples per period
+    h = period / n_pp
+    n_all = int(math.floor(duration / h * (1 + 1e-12)))
+    n_skip = int(math.ceil(2.0 * t_fade / h))
+    m = (n_all - n_skip) // n_pp                                # whole periods used
+    if m < 2:
+        return None
+    sess = eng.start(ex.Faded(table, t_fade), h)
+    sess.advance(n_all)
+    _, u, y = sess.arrays(last=m * n_pp)
+    fs = 1.0 / h
+    from scipy import ndimage, signal
+
+    def welch(uu, yy):
+        """(harmonics' frequencies, H1 and coherence at them, input power at them)."""
+        q = 2 if uu.size >= 3 * n_pp else 1                     # periods a segment
+        kw = dict(fs=fs, nperseg=q * n_pp, noverlap=(q - 1) * n_pp, detrend=False,
+                  window="hann" if q == 2 else "boxcar")
+        f, puu = signal.welch(uu, **kw)
+        _, pyy = signal.welch(yy, **kw)
+        _, puy = signal.csd(uu, yy, **kw)
+        f, puu, pyy, puy = f[::q], puu[::q], pyy[::q], puy[::q]
+        with np.errstate(invalid="ignore", divide="ignore"):
+            return f, puy / puu, np.abs(puy) ** 2 / puu / pyy, puu
+
+    f_h, H_h, coh_h, puu = welch(u, y)
+    n_d = m - 1 if m >= 3 else 1                                # segments averaged
+    # which harmonics carry base motion (LINE_FLOOR, ALIAS_FLOOR, the record's band)
+    amp = np.sqrt(puu)
+    amp[0] = 0.0                                                # the mean is no motion
+    amp[int(math.floor(f_top * period + 0.5)) + 1:] = 0.0      # the spline's images
+    near = ndimage.maximum_filter1d(amp, 2 * LINE_NEIGHBOURS + 1, mode="constant")
+    lines = (amp > 0) & (amp >= LINE_FLOOR * near) & (amp >= ALIAS_FLOOR * amp.max())
+    if not np.any(lines):
+        raise ValueError(f"the base record repeats every {period:.6g} s but moves at none "
+                         "of its harmonics: no base motion to measure T with")
+    fl, Hl = f_h[lines], H_h[lines]
+    interp, interp_error = _harmonics_interpolation(fl, Hl, freqs)
+    mh = m // 2                                                 # the two halves' periods
+    Ha = welch(u[:mh * n_pp], y[:mh * n_pp])[1][lines]
+    Hb = welch(u[-mh * n_pp:], y[-mh * n_pp:])[1][lines]
+    halves = _rel(interp(Ha), interp(Hb)) / 2.0
+    H_out = interp(Hl)
+    coh = np.clip(np.interp(freqs, fl, coh_h[lines]), 0.0, 1.0)
+    g2 = np.clip(coh, 1e-300, 1.0)
+    # base motion at the frequency: the harmonics either side of it both carry some
+    # (a frequency on a harmonic needs only that one)
+    has = np.append(lines, False)
+    x = freqs * period
+    top = has.size - 1
+    on = np.abs(x - np.rint(x)) <= 1e-6 * np.maximum(x, 1.0)
+    excited = np.where(on, has[np.minimum(np.rint(x).astype(int), top)],
+                       has[np.minimum(np.floor(x).astype(int), top)] &
+                       has[np.minimum(np.ceil(x).astype(int), top)])
+    unexcited = int(np.sum(~excited))
+    info["record"].update({
+        "periodic": True, "period_s": period, "repeat_difference": difference,
+        "periods_used": int(m), "skipped_s": (n_all - m * n_pp) * h, "used_s": m * n_pp * h,
+        "step_s": h, "segments": int(n_d), "df_hz": 1.0 / period, "harmonics": int(fl.size),
+        "band_top_hz": f_top})
+    info["estimator"] = (f"period-synchronous Welch H1 over the {m} whole {period:.6g} s "
+                         "periods of a periodic record (Hann, two periods a segment, one "
+                         "apart): T at its harmonics with base motion, interpolated "
+                         "between them (a cubic spline; linear below "
+                         f"{SPLINE_MIN_LINES} harmonics)")
+    info.setdefault("notes", []).append(
+        f"record: periodic, it repeats every {period:.6g} s (to {difference:.1e}): T at its "
+        f"harmonics, {1.0 / period:.3g} Hz apart, from {m} whole periods")
+    if unexcited:
+        info.setdefault("notes", []).append(
+            f"record: {unexcited} frequencies beside harmonics of its {period:.6g} s period "
+            "that carry no base motion: flagged no-excitation")
+    spline = fl.size >= SPLINE_MIN_LINES
+    info["validity_parts"] = {"no-excitation": np.where(excited, np.nan, np.inf),
+                              "halves": halves,
+                              "random": np.sqrt((1.0 - g2) / (2.0 * n_d * g2)),
+                              "spline" if spline else "interpolation": interp_error}
+    return freqs, H_out, coh
+
+
+#: The harmonics of a periodic record are interpolated by a cubic spline where there
+#: are at least this many (its error estimate needs splines through every other one).
+SPLINE_MIN_LINES = 8
+
+#: The spline's error is the largest difference of the splines through every other
+#: harmonic from it, divided by this. Richardson's factor for an error that goes as the
+#: spacing^4 is 2^4 - 1 = 15, but where the harmonics only just resolve a lightly damped
+#: resonance the error does not shrink that fast yet: measured (the four linear mounts at
+#: their defaults and 40 parameter draws, periods 3-25 s, 0.3-30 Hz, T exact at the
+#: harmonics), with 15 21 of the 1506 errors above 1e-2 were estimated below 5e-3 (up to
+#: 1.7 %), with 8 none.
+SPLINE_RICHARDSON = 8.0
+
+
+def _harmonics_interpolation(fl, Hl, freqs):
+    """(interpolate, error): T between the harmonics fl of a periodic record.
+
+    A cubic spline through the complex T at the harmonics (a lightly damped resonance
+    between lines 1/P apart is far better than linear: the type II mount's at 0.78 Hz,
+    0.04 Hz apart, 1.7 % linear, 0.03 % spline); its error by Richardson from the splines
+    through every other harmonic (both halves of them, SPLINE_RICHARDSON). Fewer than
+    SPLINE_MIN_LINES harmonics: linear, judged against a cubic spline (`_interp_error`)."""
+    from scipy.interpolate import CubicSpline
+    if fl.size < SPLINE_MIN_LINES:
+        return (lambda H: _interp_complex(fl, H, freqs)), _interp_error(fl, Hl, freqs)
+
+    def interp(H):
+        return CubicSpline(fl, H)(freqs)
+
+    full = interp(Hl)
+    coarse = [CubicSpline(fl[i::2], Hl[i::2])(freqs) for i in (0, 1)]
+    error = np.max([_rel(c, full) for c in coarse], axis=0) / SPLINE_RICHARDSON
+    return interp, error
 
 
 def conditioning(lin, freqs, input_name, output_name):
