@@ -25,8 +25,8 @@ QUICK = {
     "tests/test_validity.py", "tests/test_experiment.py", "tests/test_layout.py",
     "tests/test_docs.py",
     # the studies
-    "tests/test_static.py", "tests/test_twomass.py", "tests/test_measured.py",
-    "tests/test_fit.py",
+    "tests/vehicle/test_static.py", "tests/vehicle/test_twomass.py", "tests/rig/test_measured.py",
+    "tests/rig/test_fit.py",
     # the exporter and its runtime
     "tests/export/test_structure.py", "tests/export/test_frontend.py",
     "tests/export/test_transfer.py", "tests/export/test_fmus.py",

@@ -56,7 +56,7 @@ correction for a parametric fit. At the default decay of 0.5 s, a = 2 1/s: Delta
 peaks read |T| = 3.49 instead of 3.88 (series) and 3.02 instead of 3.16 (parallel).
 The price of the window for a fit: it correlates neighbouring bins, see mountfmi.fit.
 
-Accuracy (tests/test_rig.py): without noise H1 equals the linearised FMU at a + j w to
+Accuracy (tests/rig/test_rig.py): without noise H1 equals the linearised FMU at a + j w to
 2e-6 over 10-100 Hz (coherence 1 - 1e-8); without the window it equals T(j w) to 1e-5
 (the rig's response dies out within the 2 s record by itself). With the default noise
 (0.01 m/s^2 rms) the coherence stays above 0.99 up to 60 Hz and drops to about 0.9 near

@@ -20,7 +20,7 @@ with the filter parameters of ISO 8041 / ISO 2631-1 Table A.2:
 
 Hs rises from (w5/w6)^2 = 0.50 below 2 Hz to 1 above 4 Hz, so Wk is about 0.48 at 1 Hz
 and peaks at about 1.05 near 6 Hz; it falls as 1/f above 12.5 Hz (0.77 at 16 Hz, 0.51 at
-25 Hz). tests/test_comfort.py checks |Wk| against the values printed in ISO 2631-1
+25 Hz). tests/vehicle/test_comfort.py checks |Wk| against the values printed in ISO 2631-1
 Table 3 (one-third-octave band centres 0.1 to 400 Hz) to the table's rounding.
 
 RMS responses (all linear, road displacement R -> output Y with H(f) = Y/R):

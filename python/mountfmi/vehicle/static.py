@@ -15,7 +15,7 @@ k'(0) in the load path, and sinks at the velocity F / k'(0) -- C for the series 
 for type I (in steady creep body and node move together, Cd beside the spring carries no
 force and the main damper C carries all of M g).
 
-tests/test_static.py checks both numbers against time simulations of the two-mass
+tests/vehicle/test_static.py checks both numbers against time simulations of the two-mass
 FMUs with g = 9.81 (the travel settles at -sag, or falls at -M g / C).
 """
 from __future__ import annotations

@@ -28,7 +28,7 @@ The series mount and type I have k(0) = 0: D(0) = 0 and X/R is 0/0 at s = 0
 (the body and the separator node drift together relative to the wheel); every
 function here is meant for s != 0 (frequencies > 0).
 
-The checked counterpart is the linearised FMU: tests/test_twomass.py compares every
+The checked counterpart is the linearised FMU: tests/vehicle/test_twomass.py compares every
 output of the two-mass FMUs with these forms to 1e-8 relative from 0.1 to 100 Hz.
 """
 from __future__ import annotations

@@ -185,7 +185,7 @@ def test_the_road_source_fmu_drives_the_car_with_the_same_road(fmus):
     1e-6; a signal that is not a road is refused."""
     road = ISO8608Road("C", 20.0, dn=0.01, seed=1)
     car = fmus[twomass.fmu_name("typeII")]
-    road_fmu = Path(__file__).resolve().parents[1] / "fmus" / "BaseRoad.fmu"
+    road_fmu = Path(__file__).resolve().parents[2] / "fmus" / "BaseRoad.fmu"
     t, ext, window = comfort.simulate_road(car, road, settle=8.0, periods=1, step=1e-3)
     t2, own, window2 = comfort.simulate_road(car, road, settle=8.0, periods=1, step=1e-3,
                                              road_fmu=road_fmu)

@@ -15,7 +15,7 @@ from mountfmi import cli
 from mountfmi.tools import bench
 from mountfmi import closedform as cf
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 PYDIR = REPO / "python"
 
 

@@ -21,7 +21,7 @@ from mountfmi import cli, closedform as cf
 from mountfmi.rig import fit, measured, hammer as rig
 from mountfmi.estimate import FRF
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 F = np.arange(10.0, 100.0 + 1e-9, 0.5)
 TRUTH_II = dict(M=0.285, K=7000.0, C=25.0, Kd=6000.0)
 

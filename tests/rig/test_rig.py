@@ -26,7 +26,7 @@ from scipy import signal
 from mountfmi import cli, fmu
 from mountfmi.rig import hammer as rig
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 BAND = (10.0, 100.0)
 F = np.geomspace(1.0, 300.0, 200)
 

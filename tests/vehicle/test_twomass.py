@@ -20,7 +20,7 @@ import pytest
 from mountfmi import fmu, mounts
 from mountfmi.vehicle import comfort, twomass
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 FREQ = np.logspace(-1, 2, 150)
 OTHER = {"parallel": dict(M=300.0, K=21000.0, C=650.0, m_u=35.0, kt=180000.0, ct=120.0),
          "series": dict(M=180.0, K=9000.0, C=2500.0, m_u=45.0, kt=250000.0, ct=0.0),
