@@ -143,3 +143,20 @@ def test_the_fmus_and_ssp_files_carry_the_package_version(tmp_path):
     with zipfile.ZipFile(ssp) as z:
         ssd = ET.fromstring(z.read("SystemStructure.ssd"))
     assert ssd.get("generationTool") == f"MountFMI {mountfmi.__version__}"
+
+
+def test_platforms_of_a_manifest_entry_are_the_fmus_binary_folders():
+    """data.platforms (what --version, the release README and the FMU pages list) against
+    the binaries/ folders inside each FMU file."""
+    import json
+    import zipfile
+    d = data.fmu_dir()
+    manifest = json.loads((d / "manifest.json").read_text())
+    for key, sub in (("models", ""), ("fmi3_models", "fmi3/")):
+        for ident, entry in manifest[key].items():
+            with zipfile.ZipFile(d / f"{sub}{ident}.fmu") as z:
+                inside = sorted({n.split("/")[1] for n in z.namelist()
+                                 if n.startswith("binaries/") and n.count("/") >= 2
+                                 and not n.endswith("/")})
+            assert data.platforms(entry) == inside, ident
+    assert data.platforms({}) == []

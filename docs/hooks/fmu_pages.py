@@ -18,6 +18,7 @@ import xml.etree.ElementTree as ET
 import zipfile
 from pathlib import Path
 
+from mountfmi import data
 from mountfmi.export.docpage import PAGE_ENTRY, info_fragment
 
 #: The FMI platform folders and what they run on.
@@ -112,8 +113,7 @@ def _heading(text: str) -> str:
 def _platforms(files) -> list[str]:
     lines = ["| FMI | folder | platform |", "|---|---|---|"]
     for version, _, entry in files:
-        for binary in sorted(entry.get("binaries_sha256", {})):
-            folder = binary.split("/")[1]
+        for folder in data.platforms(entry):
             lines.append(f"| {version} | `{folder}` | {PLATFORMS.get(folder, folder)} |")
     return lines
 

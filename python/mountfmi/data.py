@@ -19,7 +19,7 @@ from functools import cache
 from importlib import resources
 from pathlib import Path
 
-__all__ = ["DataError", "package_dir", "package_file", "checkout", "installed", "fmu_dir",
+__all__ = ["DataError", "platforms", "package_dir", "package_file", "checkout", "installed", "fmu_dir",
            "default_fmu_dir", "resolve_fmu_dir", "modelica_library", "reference_dir", "license_file",
            "default_build_out", "fmu_set", "FMU_DIR_ENV"]
 
@@ -124,6 +124,12 @@ def default_build_out() -> Path:
     return fmu_dir() if checkout() is not None else Path("fmus")
 
 
+def platforms(entry: dict) -> list[str]:
+    """The FMI platform folders (``linux64``, ``x86_64-windows``...) a manifest entry of one
+    FMU lists binaries for: the folder after ``binaries/`` of each binary's path."""
+    return sorted({b.split("/")[1] for b in entry.get("binaries_sha256", {})})
+
+
 def fmu_set(folder=None) -> dict:
     """What `--version` reports of an FMU folder (default: the project's): how many FMUs
     (FMI 2, FMI 3 in ``fmi3/``), one SHA-256 over their names and bytes (sorted), and the
@@ -135,16 +141,15 @@ def fmu_set(folder=None) -> dict:
     h = hashlib.sha256()
     for p in files:
         h.update(p.relative_to(d).as_posix().encode() + b"\0" + p.read_bytes() + b"\0")
-    platforms: dict[str, list[str]] = {}
+    by_fmi: dict[str, list[str]] = {}
     try:
         manifest = json.loads((d / "manifest.json").read_text())
     except (OSError, ValueError):
         manifest = {}
     for key, fmi in (("models", "FMI 2"), ("fmi3_models", "FMI 3")):
-        found = {b.split("/")[1] for m in manifest.get(key, {}).values()
-                 for b in m.get("binaries_sha256", {})}
+        found = {p for m in manifest.get(key, {}).values() for p in platforms(m)}
         if found:
-            platforms[fmi] = sorted(found)
+            by_fmi[fmi] = sorted(found)
     return {"folder": d, "fmi2": sum(1 for p in files if p.parent == d),
             "fmi3": sum(1 for p in files if p.parent != d), "sha256": h.hexdigest(),
-            "platforms": platforms}
+            "platforms": by_fmi}

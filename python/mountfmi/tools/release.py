@@ -133,7 +133,7 @@ def _fmu_readme(manifest: dict, ssps: list[str]) -> str:
         m3 = manifest.get("fmi3_models", {}).get(ident)
         for fmi, entry in (("FMI 2", manifest["models"][ident]), ("FMI 3", m3)):
             if entry:
-                found = ", ".join(sorted({b.split("/")[1] for b in entry["binaries_sha256"]}))
+                found = ", ".join(data.platforms(entry))
                 platforms.setdefault(fmi, {}).setdefault(found, []).append(ident)
         rows.append(f"| `{ident}` | {roles.get(ident, '-')} | {md.description or ''} | "
                     f"{'2.0, 3.0' if m3 else '2.0'} |")
