@@ -286,3 +286,62 @@ def test_cli_names_the_period(periodic_road, tmp_path):
     assert p.returncode == 0, p.stderr
     assert "repeats every 25 s" in p.stdout + p.stderr
     assert "warning" not in (p.stdout + p.stderr).lower()
+
+
+# ------------------------------------------------------------------ line spectra on Welch
+# A record whose spectrum is lines but that is not taken as periodic (the road with 40-50 %
+# rms of white noise: normalised difference 0.37-0.45 > PERIODIC_MAX_DIFFERENCE; sines
+# with no common period) stays on the Welch path, where a bin between the lines reads
+# the leakage of the nearest line: its T, not the bin's, while the coherence is about 1
+# and the halves and Richardson agree. Before (direct engine, 0.3-30 Hz): the noisy road
+# 1.4 % |T / T_exact - 1| unflagged (series, 0.95 Hz); the three sines up to 46 %
+# (series) and 121 % (parallel) unflagged, 3500 % flagged only as "random". The `off-bin`
+# measure (the offset of the input power's centroid from the bin, spectral reassignment)
+# now flags them; the stated tolerance is TOLERANCE["record"] = 1e-2 (complex ratio).
+# After: on the noisy road 6-8 of 25 frequencies off-bin, the others within 0.79 %
+# (|T| 0.54 %, 0.41 deg); on the sines all 25 off-bin (unbounded).
+
+
+def _silent(res):
+    err = np.abs(res.response / res.closed_form - 1.0)
+    return [(float(f), float(e)) for f, e, w in zip(FREQ, err, res.warning)
+            if e > methods.tolerance_of("record") and not w]
+
+
+@pytest.mark.parametrize("level", [0.4, 0.5])
+def test_a_noisy_periodic_record_on_welch_is_right_or_says_so(periodic_road, level):
+    _, table, _ = periodic_road
+    rng = np.random.default_rng(7)
+    noisy = ex.Table(table.times, table.values + level * np.std(table.values)
+                     * rng.standard_normal(table.values.size))
+    for mount in ("series", "parallel"):
+        res = E.transmissibility(mount, FREQ, method="record", base_record=noisy)
+        assert res.info["record"]["periodic"] is False          # the Welch path
+        assert not _silent(res), (mount, _silent(res))
+        assert "off-bin" in res.warning, mount
+
+
+def test_incommensurate_sines_are_flagged_off_bin():
+    """1.3, 2.9 sqrt(2) and 7.1 pi / 3 Hz: no common period, a line spectrum; every
+    requested frequency is more than a bin from the centroid of what excites it."""
+    t = np.arange(0.0, 200.0, 0.004)
+    x = 1e-3 * (np.sin(2 * np.pi * 1.3 * t) + np.sin(2 * np.pi * 2.9 * np.sqrt(2) * t + 1.0)
+                + np.sin(2 * np.pi * 7.1 * np.pi / 3 * t + 2.0))
+    for mount in ("series", "parallel"):
+        res = E.transmissibility(mount, FREQ, method="record", base_record=ex.Table(t, x))
+        assert res.info["record"]["periodic"] is False
+        assert not _silent(res), (mount, _silent(res))
+        assert all(w == "off-bin" for w in res.warning) and np.isinf(res.validity).all()
+        assert any("off-bin" in w and "unbounded" in w for w in res.warnings)
+        assert any("flagged off-bin" in n for n in res.info["notes"])
+
+
+def test_a_broadband_record_is_not_off_bin(record):
+    """The module's random road: its bins' input is their own (the centroid within 0.23
+    bins), the off-bin measure stays below half the tolerance: nothing newly flagged."""
+    _, table = record
+    for mount in ("series", "parallel"):
+        res = E.transmissibility(mount, FREQ, method="record", base_record=table)
+        assert "off-bin" not in res.warning
+        largest = res.info["validity"]["largest"]["off-bin"]
+        assert largest < methods.tolerance_of("record") / methods.MARGIN

@@ -46,9 +46,11 @@ the coherence g^2 over n_d segments; record (a user's base-motion record) the sa
 and half the change of T between the record's two halves (a start-up transient or a
 record that is not stationary shows there), and on a periodic record (estimated at its
 harmonics) the halves, the coherence over its periods, the spline between the harmonics
-(Richardson) and no-excitation where a harmonic beside the frequency has no base motion;
-linearize the rounding bound of its linear
-solves (eps cond(sI - A) times the cancellation; the directional derivatives are exact).
+(Richardson) and no-excitation where a harmonic beside the frequency has no base motion,
+on the Welch path off-bin where the input a bin sees is centred off the bin (a line
+spectrum that is not periodic: its leakage, `_off_bin`); linearize the rounding bound
+of its linear solves (eps cond(sI - A) times the cancellation; the directional
+derivatives are exact).
 """
 from __future__ import annotations
 
@@ -94,6 +96,9 @@ VALIDITY = {
               "SPLINE_RICHARDSON)",
     "no-excitation": "a periodic record has no base motion at this frequency: one of the "
                      "two harmonics of its period beside it carries none",
+    "off-bin": "the base motion's power at the Welch bin is centred off the bin (a line "
+               "spectrum: its leakage, not the bin's own excitation): the centroid's "
+               "offset times |dT/df| / |T|, unbounded beyond OFF_BIN_MAX bins",
     "non-finite": "T is not a finite number",
 }
 
@@ -748,7 +753,9 @@ def _method_record(eng, freqs, o, info):
     sampled fast enough for the record's highest harmonic not to alias, H1 is Welch over
     whole periods (two a segment, Hann, one apart), exact at the harmonics, and a cubic
     spline between them; a requested frequency is flagged (no-excitation, unbounded)
-    where a harmonic beside it carries no base motion."""
+    where a harmonic beside it carries no base motion. A line spectrum the period search
+    does not take (too much noise on it, sines with no common period) stays on Welch and
+    is flagged off-bin where a bin's input is a nearby line's leakage (`_off_bin`)."""
     rec = record_table(o["base_record"])
     if np.ptp(rec.values) == 0.0:
         raise ValueError("the base record's displacement is constant: no base motion to "
@@ -792,6 +799,7 @@ def _method_record(eng, freqs, o, info):
         return H
 
     H1, Hh = h1(u, y, n_seg), h1(u, y, n_seg // 2)
+    off_bin = _off_bin(u, n_seg, fs, H1, freqs)
     if H1.frequency_hz.size < 2:
         raise ValueError("the base record has no motion left after its fade-in and "
                          "start-up time")
@@ -816,8 +824,66 @@ def _method_record(eng, freqs, o, info):
     info["validity_parts"] = {"resolution": res_bias, "halves": halves,
                               "random": np.sqrt((1.0 - g2) / (2.0 * segs * g2)),
                               "interpolation": _interp_error(H1.frequency_hz, H1.response,
-                                                             freqs)}
+                                                             freqs),
+                              "off-bin": off_bin}
+    off = int(np.sum(np.isinf(off_bin)))
+    if off:
+        info.setdefault("notes", []).append(
+            f"record: at {off} frequencies the base motion's power is centred more than "
+            f"{OFF_BIN_MAX:g} bin away (a line spectrum: what excites them is a nearby "
+            "line's leakage): flagged off-bin")
     return freqs, H_out, coh
+
+
+#: Where the power of the base motion seen by a Welch bin (the Hann window's spectral
+#: window around it, averaged over the segments) is centred more than this many bins
+#: from the bin, the bin's excitation is not its own but the leakage of a line elsewhere:
+#: `_off_bin` flags it unbounded. A broad-band random record centres it within about
+#: 0.58 / sqrt(segments) bins of the bin (the window's rms width over the segments;
+#: measured on white noise, 4 segments: 1e-3 of the bins beyond 1 bin).
+OFF_BIN_MAX = 1.0
+
+
+def _off_bin(u, n, fs, H1, freqs):
+    """The `off-bin` measure of a Welch H1 (Hann, n a segment, 50 % overlap) at freqs.
+
+    A bin's H1 is T at the centroid of the input power its window sees, not at the bin:
+    H1(f_k) = T(f_k + d df) to first order, d the centroid's offset in bins (spectral
+    reassignment: d = -Im(sum X_h' conj(X_h)) / sum |X_h|^2 * n / (2 pi), X_h the
+    segments' spectra under the Hann window and X_h' under its time derivative). On a
+    broad-band input d is a fraction of a bin; on a line spectrum (a periodic record the
+    period search missed, sines with no common period) a bin between the lines reads the
+    nearest line: d up to half the lines' spacing, and far from every line many bins.
+    The measure is |d| df |dH1/df| / |H1| (the first-order error) where |d| <=
+    OFF_BIN_MAX, unbounded beyond (there the bin reads another frequency's T, and the
+    estimate's own slope is that of a staircase)."""
+    u = np.asarray(u, float)
+    step = n - n // 2
+    k = np.arange(n)
+    w = 0.5 - 0.5 * np.cos(2.0 * np.pi * k / n)        # scipy's periodic Hann
+    dw = (np.pi / n) * np.sin(2.0 * np.pi * k / n)      # its derivative per sample
+    m = (u.size - (n - step)) // step
+    seg = np.lib.stride_tricks.sliding_window_view(u, n)[::step][:m]
+    seg = seg - seg.mean(axis=1, keepdims=True)
+    num = np.zeros(n // 2 + 1, complex)
+    den = np.zeros(n // 2 + 1)
+    for x in seg:                                       # segment by segment: memory
+        xh, xd = np.fft.rfft(x * w), np.fft.rfft(x * dw)
+        num += xd * np.conj(xh)
+        den += np.abs(xh) ** 2
+    fb = np.fft.rfftfreq(n, 1.0 / fs)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        d = np.abs(np.imag(num) / den) * n / (2.0 * np.pi)
+    keep = den > 0
+    d = np.interp(freqs, fb[keep], d[keep])
+    f, H = H1.frequency_hz, H1.response
+    if f.size < 2:
+        return np.full(freqs.size, np.nan)
+    slope = np.gradient(H, f)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        rel = np.interp(freqs, f, np.abs(slope) / np.abs(H))
+    first = d * (fs / n) * rel
+    return np.where(d > OFF_BIN_MAX, np.inf, first)
 
 
 def _record_periodic(eng, freqs, o, info, table, duration, t_fade, periodic):
