@@ -185,6 +185,18 @@ def multisine_frf(t, u, y, period: float, lines, transient_periods: int = 1) -> 
 
 # --------------------------------------------------------------------------- H1 / H2
 
+def cross_spectra(u, y, fs: float, nperseg: int, noverlap: Optional[int] = None,
+                  window="hann", detrend="constant"):
+    """(f, P_uu, P_yy, P_uy) by Welch averaging, on every bin (none dropped): what H1, H2
+    and the coherence are made of. P_uy = E[conj(U) Y]."""
+    kw = dict(fs=fs, window=window, nperseg=nperseg, noverlap=noverlap, detrend=detrend)
+    from scipy import signal  # lazily: 0.8 s of import only the Welch estimators need
+    f, Puu = signal.welch(u, **kw)
+    _, Pyy = signal.welch(y, **kw)
+    _, Puy = signal.csd(u, y, **kw)
+    return f, Puu, Pyy, Puy
+
+
 def h1_h2(u, y, fs: float, nperseg: int, noverlap: Optional[int] = None,
           window: str = "hann", detrend: str = "constant"):
     """(H1, H2) by Welch averaging, both carrying the coherence gamma^2.
@@ -194,11 +206,7 @@ def h1_h2(u, y, fs: float, nperseg: int, noverlap: Optional[int] = None,
     With output noise |H2| >= |H1| and H1/H2 = gamma^2, so low coherence flags the bins
     where noise dominates (e.g. the series mount's -40 dB/decade tail).
     """
-    kw = dict(fs=fs, window=window, nperseg=nperseg, noverlap=noverlap, detrend=detrend)
-    from scipy import signal  # lazily: 0.8 s of import only the Welch estimators need
-    f, Puu = signal.welch(u, **kw)
-    _, Pyy = signal.welch(y, **kw)
-    _, Puy = signal.csd(u, y, **kw)     # E[conj(U) Y]
+    f, Puu, Pyy, Puy = cross_spectra(u, y, fs, nperseg, noverlap, window, detrend)
     with np.errstate(invalid="ignore", divide="ignore"):
         coh = np.abs(Puy) ** 2 / Puu / Pyy   # scipy.signal.coherence's formula, on the
                                              # spectra above (it would compute them again)

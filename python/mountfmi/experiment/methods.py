@@ -799,10 +799,10 @@ def _method_record(eng, freqs, o, info):
         return H
 
     H1, Hh = h1(u, y, n_seg), h1(u, y, n_seg // 2)
-    off_bin = _off_bin(u, n_seg, fs, H1, freqs)
     if H1.frequency_hz.size < 2:
         raise ValueError("the base record has no motion left after its fade-in and "
                          "start-up time")
+    off_bin = _off_bin(u, n_seg, fs, H1, freqs)
     half = n_use // 2
     Ha, Hb = h1(u[:half], y[:half], n_seg // 2), h1(u[half:], y[half:], n_seg // 2)
     H_out = _interp_complex(H1.frequency_hz, H1.response, freqs)
@@ -877,8 +877,6 @@ def _off_bin(u, n, fs, H1, freqs):
     keep = den > 0
     d = np.interp(freqs, fb[keep], d[keep])
     f, H = H1.frequency_hz, H1.response
-    if f.size < 2:
-        return np.full(freqs.size, np.nan)
     slope = np.gradient(H, f)
     with np.errstate(invalid="ignore", divide="ignore"):
         rel = np.interp(freqs, f, np.abs(slope) / np.abs(H))
@@ -910,17 +908,13 @@ def _record_periodic(eng, freqs, o, info, table, duration, t_fade, periodic):
     sess.advance(n_all)
     _, u, y = sess.arrays(last=m * n_pp)
     fs = 1.0 / h
-    from scipy import ndimage, signal
+    from scipy import ndimage
 
     def welch(uu, yy):
         """(harmonics' frequencies, H1 and coherence at them, input power at them)."""
         q = 2 if uu.size >= 3 * n_pp else 1                     # periods a segment
-        kw = dict(fs=fs, nperseg=q * n_pp, noverlap=(q - 1) * n_pp, detrend=False,
-                  window="hann" if q == 2 else "boxcar")
-        f, puu = signal.welch(uu, **kw)
-        _, pyy = signal.welch(yy, **kw)
-        _, puy = signal.csd(uu, yy, **kw)
-        f, puu, pyy, puy = f[::q], puu[::q], pyy[::q], puy[::q]
+        f, puu, pyy, puy = (a[::q] for a in est.cross_spectra(
+            uu, yy, fs, q * n_pp, (q - 1) * n_pp, "hann" if q == 2 else "boxcar", False))
         with np.errstate(invalid="ignore", divide="ignore"):
             return f, puy / puu, np.abs(puy) ** 2 / puu / pyy, puu
 
