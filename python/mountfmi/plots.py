@@ -12,7 +12,16 @@ import numpy as np
 
 from .atomic import atomic_path
 
-__all__ = ["bode_figure"]
+__all__ = ["bode_figure", "save_figure"]
+
+
+def save_figure(fig, path, dpi: int = 120, mkdir: bool = False) -> Path:
+    """Write a matplotlib figure to `path` atomically (no half-written image if it
+    fails), in the format of its suffix (PNG without one); `mkdir` creates the folder."""
+    path = Path(path)
+    with atomic_path(path, mkdir=mkdir) as tmp:
+        fig.savefig(tmp, format=path.suffix.lstrip(".").lower() or "png", dpi=dpi)
+    return path
 
 
 def bode_figure(results, path, title: str = "") -> dict:
@@ -56,10 +65,7 @@ def bode_figure(results, path, title: str = "") -> dict:
     ax_m.legend(fontsize=7, loc="lower left")
     if title:
         ax_m.set_title(title)
-    path = Path(path)
-    fmt = path.suffix.lstrip(".").lower() or "png"
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, format=fmt, dpi=120)
+    save_figure(fig, path, dpi=120)
     return {name: [{"label": ln.get_label(), "x": np.asarray(ln.get_xdata(), float),
                     "y": np.asarray(ln.get_ydata(), float), "linestyle": ln.get_linestyle(),
                     "marker": ln.get_marker()} for ln in ax.get_lines()]

@@ -576,10 +576,9 @@ def plot_fit(result: FitResult, path, title: Optional[str] = None) -> None:
     a2.set_xlabel("Frequency [Hz]")
     a2.grid(True, alpha=0.3)
     fig.tight_layout()
-    from ..atomic import atomic_path
+    from ..plots import save_figure
     try:
-        with atomic_path(path) as tmp:
-            fig.savefig(tmp, dpi=130, format=Path(path).suffix.lstrip(".") or "png")
+        save_figure(fig, path, dpi=130)
     finally:
         plt.close(fig)
 

@@ -12,7 +12,6 @@ K one percent off fails, loose enough for another compiler's round-off.
 from __future__ import annotations
 
 import dataclasses
-import os
 from pathlib import Path
 
 import fmpy
@@ -204,7 +203,7 @@ def plot(model: str, ref, res, found: list[Deviation], path: Path) -> Path:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from ..atomic import atomic_path
+    from ..plots import save_figure
 
     found = [d for d in found if not np.isnan(d.time)]
     if not found:
@@ -229,11 +228,9 @@ def plot(model: str, ref, res, found: list[Deviation], path: Path) -> Path:
     axes[-1, 0].set_xlabel("time [s]")
     fig.suptitle(f"{model}: result, reference and tolerance tube")
     fig.tight_layout(rect=(0, 0, 1, 0.98))
-    path = Path(path)
-    with atomic_path(path, mkdir=True) as tmp:
-        fig.savefig(tmp, dpi=90, format="png")
+    save_figure(fig, path, dpi=90, mkdir=True)       # a *_regression.png
     plt.close(fig)
-    return path
+    return Path(path)
 
 
 def register_cli(sub):
