@@ -11,7 +11,6 @@
 * argument checks and `python -m mountfmi fit`.
 """
 import json
-import os
 from pathlib import Path
 
 import numpy as np
@@ -136,19 +135,6 @@ def test_bad_arguments(kw, needle):
 
 
 # --------------------------------------------------------------------------- with FMUs
-
-@pytest.fixture(scope="module")
-def fmu_dir(tmp_path_factory):
-    d = Path(os.environ.get("MOUNTFMI_FMU_DIR") or REPO / "fmus")
-    names = [rig.fmu_name(c) for c in rig.configs()]
-    if all((d / f"{n}.fmu").is_file() for n in names):
-        return d
-    out = tmp_path_factory.getbasetemp() / "rig-fmus"      # shared by the test modules
-    if not all((out / f"{n}.fmu").is_file() for n in names):
-        from mountfmi.export import package
-        package.build_all(package.DEFAULT_LIBRARY, out, names)
-    return out
-
 
 @pytest.fixture(scope="module")
 def virtual_parallel(fmu_dir):

@@ -16,8 +16,6 @@ FMUs come from fmus/ (or MOUNTFMI_FMU_DIR); if missing they are built into a tem
 folder first (~25 s).
 """
 import json
-import os
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -26,22 +24,8 @@ from scipy import signal
 from mountfmi import cli, fmu
 from mountfmi.rig import hammer as rig
 
-REPO = Path(__file__).resolve().parents[2]
 BAND = (10.0, 100.0)
 F = np.geomspace(1.0, 300.0, 200)
-
-
-@pytest.fixture(scope="module")
-def fmu_dir(tmp_path_factory):
-    d = Path(os.environ.get("MOUNTFMI_FMU_DIR") or REPO / "fmus")
-    names = [rig.fmu_name(c) for c in rig.configs()]
-    if all((d / f"{n}.fmu").is_file() for n in names):
-        return d
-    out = tmp_path_factory.getbasetemp() / "rig-fmus"      # shared by the test modules
-    if not all((out / f"{n}.fmu").is_file() for n in names):
-        from mountfmi.export import package
-        package.build_all(package.DEFAULT_LIBRARY, out, names)
-    return out
 
 
 # --------------------------------------------------------------------------- the pad
