@@ -89,27 +89,30 @@ class Verb:
 #: lives (its module's `register_cli` reads it here): `main` lists the verbs not chosen by
 #: it alone, so that `--help` imports no verb module and `<verb>` imports only its own.
 VERBS = {
-    "build": Verb("mountfmi.tools.build", "regenerate the FMUs (FMI 2 and 3) and the catalogue "
-                                    "from the Modelica library"),
+    "build": Verb("mountfmi.tools.build", "regenerate the FMUs (FMI 2 and 3) and the "
+                                          "catalogue from the Modelica library"),
     "run": Verb("mountfmi.experiment.cli", "run one transmissibility experiment and write "
                                            "a CSV"),
     "sweep": Verb("mountfmi.sweep", "parameter studies through the FMUs (the article's "
                                     "figures by default)"),
-    "bench": Verb("mountfmi.tools.bench", "measure the project's performance (curve, master, "
-                                    "FMU, sweep, exporter, start-up) and write JSON"),
+    "bench": Verb("mountfmi.tools.bench", "measure the project's performance (curve, "
+                                          "master, FMU, sweep, exporter, start-up) and "
+                                          "write JSON"),
     "references": Verb("mountfmi.tools.regression", "regenerate the regression references"),
     "rig": Verb("mountfmi.rig.hammer", "virtual impact-hammer test of the article's rig "
-                                "(Figures 6-8)"),
+                                       "(Figures 6-8)"),
     "fit": Verb("mountfmi.rig.fit", "fit mount parameters to a measured transmissibility "
-                                "(CSV or UFF 58)"),
-    "design": Verb("mountfmi.vehicle.design", "ride-comfort design study: type II against the "
-                                      "parallel mount"),
-    "export-crosscheck": Verb("mountfmi.tools.crosscheck", "write the FMUs with references in "
-                                                     "the FMI cross-check layout"),
+                                    "(CSV or UFF 58)"),
+    "design": Verb("mountfmi.vehicle.design", "ride-comfort design study: type II against "
+                                              "the parallel mount"),
+    "export-crosscheck": Verb("mountfmi.tools.crosscheck", "write the FMUs with references "
+                                                           "in the FMI cross-check layout"),
     "regress": Verb("mountfmi.tools.regress", "check FMUs (imported or rebuilt) against the "
-                                        "cross-check references; JUnit report for any CI"),
-    "release": Verb("mountfmi.tools.release", "write the release: wheel, sdist, FMU zip, Modelica "
-                                        "library zip, SHA256SUMS (byte-reproducible)"),
+                                              "cross-check references; JUnit report for any "
+                                              "CI"),
+    "release": Verb("mountfmi.tools.release", "write the release: wheel, sdist, FMU zip, "
+                                              "Modelica library zip, SHA256SUMS "
+                                              "(byte-reproducible)"),
 }
 
 

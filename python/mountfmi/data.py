@@ -19,9 +19,9 @@ from functools import cache
 from importlib import resources
 from pathlib import Path
 
-__all__ = ["DataError", "platforms", "package_dir", "package_file", "checkout", "installed", "fmu_dir",
-           "default_fmu_dir", "resolve_fmu_dir", "modelica_library", "reference_dir", "license_file",
-           "default_build_out", "fmu_set", "FMU_DIR_ENV"]
+__all__ = ["DataError", "package_dir", "package_file", "checkout", "installed", "fmu_dir",
+           "default_fmu_dir", "resolve_fmu_dir", "modelica_library", "reference_dir",
+           "license_file", "default_build_out", "platforms", "fmu_set", "FMU_DIR_ENV"]
 
 #: Environment variable naming the FMU folder the verbs read by default.
 FMU_DIR_ENV = "MOUNTFMI_FMU_DIR"
@@ -30,9 +30,9 @@ PACKAGED_DIR = "_data"
 #: What the wheel carries: key -> (name under PACKAGED_DIR, path in a checkout).  The build
 #: hook (hatch_build.py) reads this table to fill the wheel.
 PACKAGED_LAYOUT = {"fmus": ("fmus", "fmus"),
-           "modelica": ("modelica/MountFMI", "modelica/MountFMI"),
-           "references": ("references", "tests/regression/references"),
-           "license": ("LICENSE", "LICENSE")}
+                   "modelica": ("modelica/MountFMI", "modelica/MountFMI"),
+                   "references": ("references", "tests/regression/references"),
+                   "license": ("LICENSE", "LICENSE")}
 
 
 class DataError(FileNotFoundError):
